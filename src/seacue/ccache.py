@@ -1,10 +1,11 @@
 """CasADi Functions compiled to C, with a per-user cache of the shared libraries.
 
 :func:`compile_casadi` generates C for a list of CasADi Functions, compiles it with the system C
-compiler (``$CC`` or ``cc``, ``-O2 -fPIC -shared``) and loads the result with
+compiler (``$CC`` or ``cc``, :data:`CFLAGS`) and loads the result with
 ``casadi.external``. The library is cached under ``$SEACUE_CACHE_DIR`` (default
 ``$XDG_CACHE_HOME/seacue/casadi`` or ``~/.cache/seacue/casadi``), named by the SHA-256 of the
-generated code and the compiler command, so each set of functions is compiled once per machine.
+generated code, the compiler command and the CPU, so each set of functions is compiled once per
+machine.
 Without a working compiler it returns None (the caller falls back, and says so).
 
 Used by the ship model (:mod:`seacue.ship.codegen`) and by the compiled forward kinematics
@@ -28,7 +29,29 @@ __all__ = ["CFLAGS", "cache_dir", "compile_casadi", "compiler"]
 
 log = logging.getLogger(__name__)
 
-CFLAGS = ("-O2", "-fPIC", "-shared", "-fno-math-errno")
+#: ``-O3 -march=native`` runs the 6-DOF ship model about 1.8 times faster than ``-O2`` here
+#: (benchmarks/ship.py); ``-march=native`` ties a library to the CPU, so the CPU is part of
+#: the cache key. No ``-ffast-math``: IEEE semantics are kept (the compiled model matches its
+#: Python reference to 1e-9 in the tests).
+CFLAGS = ("-O3", "-march=native", "-fPIC", "-shared", "-fno-math-errno")
+
+
+def _cpu_id() -> str:
+    """What identifies the CPU for ``-march=native``: the machine and, on Linux, the CPU
+    model and feature flags."""
+    import platform
+
+    ident = platform.machine()
+    try:
+        with open("/proc/cpuinfo", encoding="ascii", errors="replace") as fh:
+            for line in fh:
+                if line.startswith(("model name", "flags", "Features")):
+                    ident += "|" + line.strip()
+                if ident.count("|") >= 2:
+                    break
+    except OSError:
+        pass
+    return ident
 
 
 def cache_dir() -> Path:
@@ -81,7 +104,7 @@ def compile_casadi(
         gen.generate(tmp + os.sep)
         src = Path(tmp, "seacue_model.c")
         code = src.read_bytes()
-        key = hashlib.sha256(code + " ".join([*cc, *CFLAGS]).encode()).hexdigest()[:24]
+        key = hashlib.sha256(code + " ".join([*cc, *CFLAGS, _cpu_id()]).encode()).hexdigest()[:24]
         lib = cache_dir() / f"seacue_{key}.so"
         if not lib.exists():
             log.warning(
@@ -92,14 +115,23 @@ def compile_casadi(
             )
             lib.parent.mkdir(parents=True, exist_ok=True)
             out = Path(tmp, "lib.so")
-            cmd = [*cc, *CFLAGS, str(src), "-o", str(out), "-lm"]
-            try:
-                subprocess.run(cmd, check=True, capture_output=True, timeout=600)
-            except (OSError, subprocess.SubprocessError) as exc:
-                detail = getattr(exc, "stderr", b"") or b""
-                log.warning(
-                    "compiling %s failed (%s %s)", what, exc, detail.decode(errors="replace")[:500]
-                )
+            # A compiler without -march=native (some cross or older ones) gets the portable flags.
+            portable = tuple(f for f in CFLAGS if not f.startswith("-march"))
+            for flags in (CFLAGS, portable):
+                cmd = [*cc, *flags, str(src), "-o", str(out), "-lm"]
+                try:
+                    subprocess.run(cmd, check=True, capture_output=True, timeout=600)
+                    break
+                except (OSError, subprocess.SubprocessError) as exc:
+                    detail = getattr(exc, "stderr", b"") or b""
+                    log.warning(
+                        "compiling %s with %s failed (%s %s)",
+                        what,
+                        " ".join(flags),
+                        exc,
+                        detail.decode(errors="replace")[:500],
+                    )
+            else:
                 return None
             fd, part = tempfile.mkstemp(dir=lib.parent, suffix=".so.part")
             os.close(fd)
