@@ -257,8 +257,8 @@ SHIP_CLASSICAL = ClassicalParams(
 
 #: The ship set, seacue's default (``ClassicalWashout(None, dt)``): the attitude channel
 #: reproduces roll and pitch one to one (soft limit 12 deg, which keeps the rough sea state
-#: inside the stroke: 0.95 of it in the worst direction of ``benchmarks/cueing.py``, against
-#: 0.99 with 15 deg; 50 s washout), so the
+#: inside the stroke: 0.92 of it in the worst direction of ``benchmarks/cueing.py``, against
+#: 0.95 with 15 deg; 50 s washout), so the
 #: translational and tilt channels see only the kinematic acceleration. Tuned like
 #: :data:`SHIP_CLASSICAL`: small translational gains with breaks below the wave band and soft
 #: output limits (20 cm surge and sway, 8 cm heave: the heave of a large ship in a seaway
