@@ -14,7 +14,17 @@ from seacue.ship.simulation import SEA_MODELS, Scenario, ShipSimulation
 # 45 deg off the port bow: heave, pitch and roll all respond. The heading is held by a PD
 # autopilot (the ship has KVLCC2's course-unstable coefficients and the drift moment would
 # turn it by 50 deg in half an hour, changing the encounter angle).
-SEA = {"ship": "bulk-160", "hs": 3.0, "tp": 9.0, "wave_heading_deg": 135.0, "wave_seed": 0}
+# The sea has 16 x 9 = 144 components, not a scenario's default 8 x 8: with 64 the same seeds
+# 0-5 scatter by 9 % rms (largest 28 %) between the models, too wide to test at 20 %.
+SEA = {
+    "ship": "bulk-160",
+    "hs": 3.0,
+    "tp": 9.0,
+    "wave_heading_deg": 135.0,
+    "wave_seed": 0,
+    "n_frequencies": 16,
+    "n_directions": 9,
+}
 DT = 0.2  # 43 steps per heave period; the regular-wave heave is within 0.4 % of the exact
 DURATION = 1800.0  # half an hour: 200 peak periods
 SKIP = 180.0  # start transient (heave and pitch decay in 6 s, roll in 50 s)
