@@ -21,11 +21,12 @@ import shlex
 import shutil
 import subprocess
 import tempfile
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["CFLAGS", "cache_dir", "compile_casadi", "compiler"]
+__all__ = ["CFLAGS", "cache_dir", "compile_casadi", "compiler", "lazy_compiled"]
 
 log = logging.getLogger(__name__)
 
@@ -72,7 +73,7 @@ def compiler() -> list[str] | None:
 
 
 def compile_casadi(
-    funcs: Sequence[Any], what: str, slow_hint: str = ""
+    funcs: Sequence[Any], what: str, slow_hint: str = "", openmp: bool = False
 ) -> tuple[list[Any], str] | None:
     """Compile ``funcs`` (CasADi Functions) into one cached shared library.
 
@@ -84,6 +85,10 @@ def compile_casadi(
         What is compiled, for the log messages (e.g. "the ship model").
     slow_hint : str
         Added to the message logged before a compilation that is not cached yet.
+    openmp : bool
+        Compile with ``-fopenmp`` (for functions with ``map(..., "openmp")``; the number of
+        threads is OpenMP's, ``OMP_NUM_THREADS``). A compiler without OpenMP compiles the
+        same code serially (the pragmas are ignored), with a warning.
 
     Returns
     -------
@@ -104,7 +109,10 @@ def compile_casadi(
         gen.generate(tmp + os.sep)
         src = Path(tmp, "seacue_model.c")
         code = src.read_bytes()
-        key = hashlib.sha256(code + " ".join([*cc, *CFLAGS, _cpu_id()]).encode()).hexdigest()[:24]
+        # -z nodelete: the library (and so libgomp) is never unloaded: libgomp's idle worker
+        # threads outlive a dlclose and would crash in unmapped code.
+        first = (*CFLAGS, "-fopenmp", "-Wl,-z,nodelete") if openmp else CFLAGS
+        key = hashlib.sha256(code + " ".join([*cc, *first, _cpu_id()]).encode()).hexdigest()[:24]
         lib = cache_dir() / f"seacue_{key}.so"
         if not lib.exists():
             log.warning(
@@ -115,9 +123,10 @@ def compile_casadi(
             )
             lib.parent.mkdir(parents=True, exist_ok=True)
             out = Path(tmp, "lib.so")
-            # A compiler without -march=native (some cross or older ones) gets the portable flags.
+            # A compiler without OpenMP compiles serially; one without -march=native (some
+            # cross or older ones) gets the portable flags.
             portable = tuple(f for f in CFLAGS if not f.startswith("-march"))
-            for flags in (CFLAGS, portable):
+            for flags in dict.fromkeys((first, CFLAGS, portable)):
                 cmd = [*cc, *flags, str(src), "-o", str(out), "-lm"]
                 try:
                     subprocess.run(cmd, check=True, capture_output=True, timeout=600)
@@ -139,3 +148,22 @@ def compile_casadi(
             os.replace(part, lib)
             log.info("compiled %s", lib)
     return [ca.external(f.name(), str(lib)) for f in funcs], str(lib)
+
+
+_lazy_lock = threading.Lock()
+_lazy: dict[str, Any] = {}
+
+
+def lazy_compiled(name: str, build: Callable[[], Any], what: str) -> Any | None:
+    """One CasADi Function, built by ``build()`` and compiled on the first call for ``name``
+    (once per process, thread-safe); None, with a logged reason, where it cannot be compiled
+    (the caller then uses its Python path)."""
+    with _lazy_lock:
+        if name not in _lazy:
+            try:
+                built = compile_casadi([build()], what)
+            except Exception as exc:  # any CasADi problem: fall back to Python, say why
+                log.warning("compiled %s unavailable: %s", what, exc)
+                built = None
+            _lazy[name] = None if built is None else built[0][0]
+        return _lazy[name]

@@ -6,6 +6,7 @@ operator's pause."""
 from dataclasses import replace
 
 import numpy as np
+import pytest
 
 from seacue.frames import G
 from seacue.platform import StewartGeometry
@@ -126,3 +127,48 @@ def test_operator_pause_fades_to_neutral_and_resume_brings_the_cue_back(service_
     # start).
     assert np.max(np.abs(np.diff(g[250:]))) <= np.pi / 2 * DT / 0.5 + 1e-12
     assert runner.session.phase.value == "running" and runner.stats.pauses == 1
+
+
+def test_compiled_limit_path_sends_what_the_python_path_sends(service_tools):
+    """The tick's compiled IK and rate limiter (used while the rig runs and the pose needs no
+    limiting) against the Python blocks: the same ship run twice, every command's lengths
+    equal to 1e-9 m (the same formulas; round-off only), the same counters. The cue is
+    scaled up so that the rate limiter and the pose limiter both act."""
+    base = ServiceConfig()
+    cfg = replace(base, engage=replace(base.engage, soft_start_s=0.5))
+
+    class Loud:
+        def __init__(self, inner):
+            self.inner = inner
+
+        def reset(self):
+            self.inner.reset()
+
+        def step(self, f, w, euler=None):
+            return 6.0 * self.inner.step(f, w, euler)
+
+    def run(compiled):
+        link = service_tools.InProcessRig()
+        runner = ServiceRunner(cfg, transport=link)
+        if not compiled:
+            runner._fast = None
+        elif runner._fast is None:
+            return None
+        runner.washout = Loud(runner.washout)
+        runner.session.request_engage()
+        for k in range(2500):
+            link.now = k * DT
+            runner.tick(k * DT, k * DT)
+        assert runner.session.phase.value == "running"
+        lengths = np.array([c.lengths for c in link.commands if c.kind is Kind.LENGTHS])
+        return lengths, runner.stats
+
+    fast = run(True)
+    if fast is None:
+        pytest.skip("no C compiler")
+    slow = run(False)
+    assert fast[0].shape == slow[0].shape and fast[0].shape[0] > 2000
+    np.testing.assert_allclose(fast[0], slow[0], rtol=0, atol=1e-9)
+    assert fast[1].rate_limited_ticks == slow[1].rate_limited_ticks > 0
+    assert fast[1].limited_ticks == slow[1].limited_ticks > 0
+    assert fast[1].max_stroke_use == pytest.approx(slow[1].max_stroke_use, abs=1e-9)

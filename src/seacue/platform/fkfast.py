@@ -15,13 +15,14 @@ If no C compiler is available the compiled path is not used.
 from __future__ import annotations
 
 import logging
-import threading
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["STEPS", "CompiledFK", "compiled_fk"]
+from seacue.ccache import lazy_compiled
+
+__all__ = ["STEPS", "CompiledFK", "compiled_fk", "sx_lengths"]
 
 log = logging.getLogger(__name__)
 FloatArray = NDArray[np.float64]
@@ -29,6 +30,24 @@ FloatArray = NDArray[np.float64]
 #: Newton steps per compiled call: from a warm start at 100 Hz (length errors of 1e-3 m) two
 #: steps reach 1e-12 m; the third is margin.
 STEPS = 3
+
+
+def sx_lengths(q: Any, base: Any, plat: Any, h: Any) -> Any:
+    """The actuator lengths (6,) of pose ``q`` as a CasADi expression (the formula of
+    :func:`seacue.platform.kinematics.inverse_kinematics`; joints as (3, 6) columns)."""
+    import casadi as ca
+
+    cr, sr = ca.cos(q[3]), ca.sin(q[3])
+    cp, sp = ca.cos(q[4]), ca.sin(q[4])
+    cy, sy = ca.cos(q[5]), ca.sin(q[5])
+    rot = ca.vertcat(
+        ca.horzcat(cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
+        ca.horzcat(sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
+        ca.horzcat(-sp, cp * sr, cp * cr),
+    )
+    t = ca.vertcat(q[0], q[1], q[2] - h)
+    v = ca.repmat(t, 1, 6) + rot @ plat - base
+    return ca.sqrt(ca.sum1(v * v)).T
 
 
 def _build() -> Any:
@@ -40,27 +59,14 @@ def _build() -> Any:
     plat = ca.SX.sym("plat", 3, 6)
     h = ca.SX.sym("h")
 
-    def ik(q: Any) -> Any:
-        cr, sr = ca.cos(q[3]), ca.sin(q[3])
-        cp, sp = ca.cos(q[4]), ca.sin(q[4])
-        cy, sy = ca.cos(q[5]), ca.sin(q[5])
-        rot = ca.vertcat(
-            ca.horzcat(cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
-            ca.horzcat(sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
-            ca.horzcat(-sp, cp * sr, cp * cr),
-        )
-        t = ca.vertcat(q[0], q[1], q[2] - h)
-        v = ca.repmat(t, 1, 6) + rot @ plat - base
-        return ca.sqrt(ca.sum1(v * v)).T
-
     qs = ca.SX.sym("q", 6)
-    ell = ik(qs)
+    ell = sx_lengths(qs, base, plat, h)
     f_ik = ca.Function("seacue_fk_ik", [qs, base, plat, h], [ell, ca.jacobian(ell, qs)])
     q = guess
     for _ in range(STEPS):
         ell_q, jac = f_ik(q, base, plat, h)
         q = q - ca.solve(jac, ell_q - lengths)
-    residual = ca.mmax(ca.fabs(ik(q) - lengths))
+    residual = ca.mmax(ca.fabs(sx_lengths(q, base, plat, h) - lengths))
     return ca.Function(
         "seacue_fk_newton",
         [lengths, guess, base, plat, h],
@@ -96,10 +102,6 @@ class CompiledFK:
         return self._pose.copy(), float(self._res[0])
 
 
-_lock = threading.Lock()
-_state: dict[str, Any] = {}
-
-
 def compiled_fk(geometry: Any) -> CompiledFK | None:
     """The compiled Newton steps for ``geometry`` (None where no compiler is available).
 
@@ -109,17 +111,7 @@ def compiled_fk(geometry: Any) -> CompiledFK | None:
     bound = getattr(geometry, "_fkfast", None)
     if bound is not None:
         return bound or None
-    with _lock:
-        if "function" not in _state:
-            try:
-                from seacue.ccache import compile_casadi
-
-                built = compile_casadi([_build()], "the forward kinematics")
-            except Exception as exc:  # any CasADi problem: fall back to Python, say why
-                log.warning("compiled forward kinematics unavailable: %s", exc)
-                built = None
-            _state["function"] = None if built is None else built[0][0]
-        fn = _state["function"]
+    fn = lazy_compiled("fk", _build, "the forward kinematics")
     inst: CompiledFK | bool = CompiledFK(fn, geometry) if fn is not None else False
     object.__setattr__(geometry, "_fkfast", inst)
     return inst or None

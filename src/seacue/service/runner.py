@@ -52,6 +52,7 @@ from seacue.errors import ConfigError, KinematicsError
 from seacue.platform.codec import Phase, RigCodec, RigSession, RigStatus, Setpoint, StatusState
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
+from seacue.platform.limitfast import compiled_limit
 from seacue.platform.transport import RigTransport, open_transport
 from seacue.platform.workspace import ActuatorRateLimiter, Workspace
 from seacue.service.config import ServiceConfig
@@ -164,6 +165,9 @@ class ServiceRunner:
         margin = cfg.limits.stroke_margin_m
         self.workspace = Workspace(g, margin=margin)
         self.rate_limiter = ActuatorRateLimiter(g, self.dt, margin=margin)
+        self._fast = compiled_limit(
+            g, self.rate_limiter, g.stroke[0] + margin, g.stroke[1] - margin
+        )
         self.codec = make_codec(cfg)
         self._pose_codec = cfg.link.protocol == "moog" and cfg.moog.mode == "dof"
         if self._pose_codec:
@@ -303,6 +307,30 @@ class ServiceRunner:
         are what goes on the wire and the pose is for telemetry.
         """
         lim = self.cfg.limits
+        fast = self._fast
+        if (
+            fast is not None
+            and lim.rate_limiter
+            and self.session.phase is Phase.RUNNING
+            and math.isfinite(float(pose.sum()))
+        ):
+            # The compiled IK and rate limiter (seacue.platform.limitfast): the same formulas
+            # in one call, used when the pose needs no limiting; anything else below.
+            rl = self.rate_limiter
+            fast(pose, rl.lengths, rl.velocity)
+            lo_l, hi_l, lo_n, hi_n, change, use = fast.info.tolist()
+            lo, hi = self._lo, self._hi
+            inside = lo_l >= lo and hi_l <= hi and lo_n >= lo and hi_n <= hi  # False for NaN
+            if inside and not (self._pose_codec and change > 1e-9):
+                rl.lengths = fast.limited.copy()
+                rl.velocity = fast.velocity.copy()
+                if change > 1e-9:
+                    self.stats.rate_limited_ticks += 1
+                sp = Setpoint(pose, rl.lengths.copy())
+                self._last_safe = sp
+                self._use = use
+                return sp
+        self._use = -1.0
         lengths = inverse_kinematics(self.geometry, pose)
         lo, hi = self._lo, self._hi
         if lim.pose_limiter and not (lengths.min() >= lo and lengths.max() <= hi):
@@ -355,13 +383,16 @@ class ServiceRunner:
         l_min, l_max = float(sp.lengths.min()), float(sp.lengths.max())
         self.stats.min_length = min(self.stats.min_length, l_min)
         self.stats.max_length = max(self.stats.max_length, l_max)
-        use = float(
-            np.max(
-                np.maximum(
-                    (sp.lengths - self._home) / self._up, (self._home - sp.lengths) / self._down
+        use = self._use  # from the compiled step, or:
+        if use < 0.0:
+            use = float(
+                np.max(
+                    np.maximum(
+                        (sp.lengths - self._home) / self._up,
+                        (self._home - sp.lengths) / self._down,
+                    )
                 )
             )
-        )
         self.stats.max_stroke_use = max(self.stats.max_stroke_use, use)
         self._use = use
         return sp
