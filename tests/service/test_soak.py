@@ -1,8 +1,14 @@
 """Soak: ``seacue run`` against ``seacue mock-rig`` for 10 minutes (``make soak``).
 
-Checks that nothing was missed (no deadline miss, no unsafe hold, no lost feedback beyond a
-few ticks, no fault), nothing leaked (the service's resident memory after the first minute
-stays flat within 5 MB) and nothing was left unparked. ``SEACUE_SOAK_SECONDS`` shortens it.
+Checks that nothing was missed (every tick's command sent and accepted by the rig, no tick
+slot skipped, no unsafe hold, no rejected feedback, no fault), nothing leaked (the service's
+resident memory after the first minute stays flat within 5 MB) and nothing was left unparked.
+``SEACUE_SOAK_SECONDS`` shortens it.
+
+Deadline misses (a tick that ends after the next one was due, then caught up) are allowed at
+one per 10,000 ticks: this virtual machine stalls for several milliseconds now and then
+(``benchmarks/service.py`` sees period-jitter maxima of 2-17 ms at every rate), and one of two
+10-minute soaks here had one such miss in 60,395 ticks, the other none.
 """
 
 import json
@@ -56,9 +62,15 @@ def test_ten_minutes_against_the_mock_rig(tmp_path):
     res = json.loads(out)
     assert res["rig_final_state"] == "PARKED" and res["phases"][-1] == "parked"
     assert json.loads(rig.stdout)["final_state"] == "PARKED"
-    assert res["deadline_misses"] == 0, res["timing"]
+    timing = res["timing"]
+    assert res["deadline_misses"] <= max(1, res["ticks"] // 10_000), timing
+    assert timing["skipped_slots"] == 0, timing
+    assert res["packets_sent"] == res["ticks"]
+    mock = json.loads(rig.stdout)
+    assert mock["rejected"] == 0, mock
+    assert mock["accepted"] == res["packets_sent"], mock  # loopback: nothing lost
     assert res["held_unsafe"] == 0 and res["session_error"] is None
     assert res["feedback_rejected"] == {} and res["telemetry_overflow"] == 0
-    steady = [kb for t, kb in samples if t > 60.0]
+    steady = [kb for t, kb in samples if t > min(60.0, seconds / 4)]  # after the warm-up
     assert len(steady) >= 2
     assert max(steady) - min(steady) < 5 * 1024, samples
