@@ -1,7 +1,9 @@
 """Real-time service benchmark, as one JSON object.
 
 1. ``compute``: per-tick compute time of the built-in ship source (the ``seaway`` scenario,
-   compiled) with the default classical washout, and of a whole service tick (source, washout,
+   compiled) with the default classical washout as the service runs it (compiled,
+   ``washout_compiled``; the Python class is timed beside it,
+   ``source_and_python_washout_us``), and of a whole service tick (source, washout,
    limits, inverse kinematics, rate limiter, rig session, codec, feedback decoding) with the
    network replaced by an in-process stand-in that answers each command at once, over
    ``--ticks`` ticks: median and 99th percentile [us].
@@ -40,6 +42,7 @@ from dataclasses import replace
 import numpy as np
 
 from seacue.cueing import ClassicalWashout
+from seacue.cueing.washfast import compiled_washout
 from seacue.platform import StewartGeometry
 from seacue.platform.codec import Phase
 from seacue.platform.mockproc import MockRigProcess
@@ -89,16 +92,25 @@ def compute(ticks: int) -> dict[str, object]:
     dt = 0.01
     src = ShipSource(scenario_preset("seaway"), dt)
     src.start(0.0)
-    wo = ClassicalWashout(None, dt)
+    # The washout as the service runs it (compiled where a C compiler is available) and the
+    # Python class beside it, interleaved in the same run.
+    py = ClassicalWashout(None, dt)
+    wo = compiled_washout(ClassicalWashout(None, dt)) or py
     for _ in range(200):
         f, w, e = src.read(0.0)
         wo.step(f, w, e)
+        py.step(f, w, e)
     t_sw = np.empty(ticks)
+    t_py = np.empty(ticks)
     for i in range(ticks):
         t0 = time.perf_counter_ns()
         f, w, e = src.read(0.0)
         wo.step(f, w, e)
         t_sw[i] = (time.perf_counter_ns() - t0) / 1e3
+        t0 = time.perf_counter_ns()
+        f, w, e = src.read(0.0)
+        py.step(f, w, e)
+        t_py[i] = (time.perf_counter_ns() - t0) / 1e3
     # A whole tick with the rig session running (network replaced by an in-process rig).
     runner = ServiceRunner(ServiceConfig(), transport=_EchoRig())
     runner.session.request_engage()
@@ -118,6 +130,8 @@ def compute(ticks: int) -> dict[str, object]:
     return {
         "ticks": ticks,
         "source_and_washout_us": _pct(t_sw),
+        "washout_compiled": wo is not py,
+        "source_and_python_washout_us": _pct(t_py),
         "whole_tick_no_network_us": _pct(t_tick),
         "cue_gain_during_timing": runner._fade.gain,
         "goal_p99_us": 200.0,

@@ -69,6 +69,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -299,6 +300,16 @@ def gravity_specific_force(roll: ArrayLike, pitch: ArrayLike, g: float = G) -> F
     return np.stack([g * np.sin(p), -g * cp * np.sin(r), -g * cp * np.cos(r)], -1)
 
 
+def rotate_to_inertial(cs: tuple[Any, ...], fx: Any, fy: Any, fz: Any) -> tuple[Any, Any, Any]:
+    """``a = R(beta) f + (0, 0, g)`` with ``R = Rz Ry Rx`` from ``cs = (cos, sin)`` of roll,
+    pitch and yaw; plain arithmetic, so that it serves floats and CasADi expressions alike."""
+    cr, sr, cp, sp, cy, sy = cs
+    ax = cy * cp * fx + (cy * sp * sr - sy * cr) * fy + (cy * sp * cr + sy * sr) * fz
+    ay = sy * cp * fx + (sy * sp * sr + cy * cr) * fy + (sy * sp * cr - cy * sr) * fz
+    az = -sp * fx + cp * sr * fy + cp * cr * fz + G
+    return ax, ay, az
+
+
 class ClassicalWashout:
     """Classical washout: specific force and angular velocity to a platform pose.
 
@@ -441,11 +452,7 @@ class ClassicalWashout:
         br, bp, by = self._beta
         cr, sr = math.cos(br), math.sin(br)
         cp, sp = math.cos(bp), math.sin(bp)
-        cy, sy_ = math.cos(by), math.sin(by)
-        # a = R(beta) f_d + (0, 0, g), R = Rz Ry Rx.
-        ax = cy * cp * fx + (cy * sp * sr - sy_ * cr) * fy + (cy * sp * cr + sy_ * sr) * fz
-        ay = sy_ * cp * fx + (sy_ * sp * sr + cy * cr) * fy + (sy_ * sp * cr - cy * sr) * fz
-        az = -sp * fx + cp * sr * fy + cp * cr * fz + G
+        ax, ay, az = rotate_to_inertial((cr, sr, cp, sp, math.cos(by), math.sin(by)), fx, fy, fz)
         pos = self.position_filter.step(np.array([ax, ay, az]))
         pos = self._pl * np.tanh(pos / self._pl)
         # d(beta)/dt = T(beta) w_s (Euler-rate matrix with the platform attitude).

@@ -211,6 +211,11 @@ class FilterBank:
         """Number of channels."""
         return len(self.filters)
 
+    @property
+    def step_matrix(self) -> FloatArray:
+        """``[[A, B], [C, D]]`` of the discrete step, ``[x'; y] = M [x; u]`` (a copy)."""
+        return self._m.copy()
+
     def reset(self) -> None:
         """Zero the state."""
         self._xu[:] = 0.0

@@ -22,6 +22,11 @@ Each tick, on a fixed-rate monotonic schedule
    kernel's ``sendto``);
 6. record telemetry and, every ``status_interval_s``, report a status line.
 
+Steps 3 and 4 run compiled where a C compiler is available: the washout step
+(:mod:`seacue.cueing.washfast`) and inverse kinematics with the rate limiter
+(:mod:`seacue.platform.limitfast`), the same formulas as the Python blocks (tests compare
+them); the pose limiter, resets and anything non-finite take the Python path.
+
 Lost packets show in two counters: ``feedback_missing_ticks`` (ticks without any feedback)
 and ``link_gaps`` (commands the rig's feedback sequence skipped: commands lost on the way out,
 or the feedback that would have acknowledged them lost on the way back).
@@ -48,6 +53,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seacue.cueing.classical import ClassicalWashout
+from seacue.cueing.washfast import CompiledWashout, compiled_washout
 from seacue.errors import ConfigError, KinematicsError
 from seacue.platform.codec import Phase, RigCodec, RigSession, RigStatus, Setpoint, StatusState
 from seacue.platform.geometry import StewartGeometry
@@ -161,7 +167,8 @@ class ServiceRunner:
         self.dt = cfg.dt
         g = cfg.geometry
         self.geometry: StewartGeometry = g
-        self.washout = ClassicalWashout(cfg.washout, self.dt)
+        washout = ClassicalWashout(cfg.washout, self.dt)
+        self.washout: ClassicalWashout | CompiledWashout = compiled_washout(washout) or washout
         margin = cfg.limits.stroke_margin_m
         self.workspace = Workspace(g, margin=margin)
         self.rate_limiter = ActuatorRateLimiter(g, self.dt, margin=margin)
