@@ -338,14 +338,13 @@ def _cmd_mock_rig(args: argparse.Namespace) -> int:
 
 
 def _add_ocean(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
+    osub = _group(
+        sub,
         "ocean",
         help="FFT ocean surface: plot a height field",
         description="FFT ocean patch (JONSWAP / Pierson-Moskowitz of DNV-RP-C205 with cos-2s "
         "spreading) from seacue.ship.OceanSurface.",
     )
-    p.set_defaults(handler=lambda args: _help_of(p))
-    osub = p.add_subparsers(dest="ocean_command", metavar="ACTION")
     q = osub.add_parser(
         "plot",
         help="write a PNG map of the elevation at one time",
@@ -372,6 +371,14 @@ def _add_ocean(sub: argparse._SubParsersAction) -> None:
 def _help_of(parser: argparse.ArgumentParser) -> int:
     parser.print_help()
     return 2
+
+
+def _group(sub: argparse._SubParsersAction, name: str, **kw: Any) -> argparse._SubParsersAction:
+    """A command group (``seacue NAME ACTION``) that prints its help when no action is given;
+    returns the group's sub-parsers (``dest`` is ``NAME_command``)."""
+    p = sub.add_parser(name, **kw)
+    p.set_defaults(handler=lambda args: _help_of(p))
+    return p.add_subparsers(dest=f"{name}_command", metavar="ACTION")
 
 
 def _cmd_ocean_plot(args: argparse.Namespace) -> int:
@@ -530,15 +537,14 @@ def _cmd_rig_info(args: argparse.Namespace) -> int:
 
 
 def _add_ship(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
+    ssub = _group(
+        sub,
         "ship",
         help="ship manoeuvring model (MMG): turning circle, zig-zag, simulation",
         description="The MMG standard method (Yasukawa & Yoshimura 2015) with roll coupling, "
         "heave and pitch in a seaway, wind, current and wave drift; presets kvlcc2, "
         "kvlcc2-model, bulk-160, yacht-12.",
     )
-    p.set_defaults(handler=lambda args: _help_of(p))
-    ssub = p.add_subparsers(dest="ship_command", metavar="ACTION")
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--ship", default="kvlcc2-model", help="preset (default kvlcc2-model)")
     common.add_argument("--json", action="store_true", help="print one JSON object")
@@ -657,14 +663,13 @@ def _cmd_ship_simulate(args: argparse.Namespace) -> int:
 
 
 def _add_imu(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
+    isub = _group(
+        sub,
         "imu",
         help="IMU logs: what a log file holds",
         description="IMU-log tools (seacue.tools.imulog): Witmotion binary and text logs, "
         "phyphox, Xsens, PX4 ULog, the vessel captures (canboat-csv) and seacue CSVs.",
     )
-    p.set_defaults(handler=lambda args: _help_of(p))
-    isub = p.add_subparsers(dest="imu_command", metavar="ACTION")
     q = isub.add_parser(
         "info",
         help="format, duration, rate, sample and NaN counts, rejected frames",

@@ -52,12 +52,16 @@ def get_float(
         if default is None:
             raise ConfigError(f"{where}.{key}: required key is missing")
         return float(default)
-    v = table[key]
+    return _number(table[key], f"{where}.{key}", lo, hi)
+
+
+def _number(v: Any, name: str, lo: float, hi: float) -> float:
+    """``v`` as a finite float in ``[lo, hi]``; ``name`` says where it came from."""
     if isinstance(v, bool) or not isinstance(v, int | float):
-        raise ConfigError(f"{where}.{key}: expected a number, got {v!r}")
+        raise ConfigError(f"{name}: expected a number, got {v!r}")
     f = float(v)
     if not (math.isfinite(f) and lo <= f <= hi):
-        raise ConfigError(f"{where}.{key}: {f} is outside the allowed range [{lo}, {hi}]")
+        raise ConfigError(f"{name}: {f} is outside the allowed range [{lo}, {hi}]")
     return f
 
 
@@ -77,15 +81,7 @@ def get_floats(
         raise ConfigError(f"{where}.{key}: expected a list of numbers, got {v!r}")
     if n is not None and len(v) != n:
         raise ConfigError(f"{where}.{key}: expected {n} values, got {len(v)}")
-    out = []
-    for i, x in enumerate(v):
-        if isinstance(x, bool) or not isinstance(x, int | float):
-            raise ConfigError(f"{where}.{key}[{i}]: expected a number, got {x!r}")
-        f = float(x)
-        if not (math.isfinite(f) and lo <= f <= hi):
-            raise ConfigError(f"{where}.{key}[{i}]: {f} is outside the allowed range [{lo}, {hi}]")
-        out.append(f)
-    return out
+    return [_number(x, f"{where}.{key}[{i}]", lo, hi) for i, x in enumerate(v)]
 
 
 def get_bool(table: Mapping[str, Any], key: str, where: str, default: bool) -> bool:

@@ -3,11 +3,7 @@
 
 import itertools
 import json
-import random
-import select
 import socket
-import struct
-import threading
 import time
 
 import numpy as np
@@ -20,76 +16,14 @@ from seacue.platform.native import Command, Kind, decode_feedback, encode_comman
 GEOM = StewartGeometry.default()
 
 
-class LossyProxy(threading.Thread):
-    """Forwards client -> rig datagrams with loss, duplication and reordering (seeded), and
-    rig -> client datagrams unchanged. Records the seq of every datagram delivered to the rig.
-    """
-
-    def __init__(self, rig_addr, drop=0.2, dup=0.1, hold=0.15, seed=7, max_s=30.0):
-        super().__init__(daemon=True)
-        self.rig_addr = rig_addr
-        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.sock.bind(("127.0.0.1", 0))
-        self.address = self.sock.getsockname()
-        self.rng = random.Random(seed)
-        self.drop, self.dup, self.hold = drop, dup, hold
-        self.max_s = max_s
-        self.client = None
-        self.delivered: list[int] = []
-        self.dropped = 0
-        self._held: list[list] = []  # [datagram, packets still to pass before release]
-        self._halt = threading.Event()
-
-    def _to_rig(self, data):
-        self.sock.sendto(data, self.rig_addr)
-        self.delivered.append(struct.unpack_from("<I", data, 4)[0])
-
-    def _release(self, force=False):
-        keep = []
-        for item in self._held:
-            item[1] -= 1
-            if item[1] <= 0 or force:
-                self._to_rig(item[0])
-            else:
-                keep.append(item)
-        self._held = keep
-
-    def run(self):
-        t_end = time.monotonic() + self.max_s
-        while not self._halt.is_set() and time.monotonic() < t_end:
-            ready, _, _ = select.select([self.sock], [], [], 0.005)
-            if not ready:
-                continue
-            data, addr = self.sock.recvfrom(2048)
-            if addr == self.rig_addr:
-                if self.client is not None:
-                    self.sock.sendto(data, self.client)
-                continue
-            self.client = addr
-            r = self.rng.random()
-            if r < self.drop:
-                self.dropped += 1
-            elif r < self.drop + self.hold:
-                self._held.append([data, self.rng.randint(1, 3)])
-            else:
-                self._to_rig(data)
-                if self.rng.random() < self.dup:
-                    self._to_rig(data)
-            self._release()
-        self._release(force=True)
-
-    def stop(self):
-        self._halt.set()
-        self.join(5.0)
-        self.sock.close()
-
-
 @pytest.mark.slow
-def test_loss_duplication_and_reordering_never_apply_stale_commands():
+def test_loss_duplication_and_reordering_never_apply_stale_commands(lossy_proxy):
     with MockRigProcess(
         ["--ramp-speed", "1.0", "--timeout", "0.5", "--json"], capture_stdout=True
     ) as rig:
-        proxy = LossyProxy(("127.0.0.1", rig.port))
+        proxy = lossy_proxy(
+            ("127.0.0.1", rig.port), drop=0.2, dup=0.1, hold=0.15, seed=7, max_s=30.0
+        )
         proxy.start()
         client = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         client.bind(("127.0.0.1", 0))
@@ -121,7 +55,7 @@ def test_loss_duplication_and_reordering_never_apply_stale_commands():
             last = s
         else:
             stale += 1
-    assert proxy.dropped > 0.15 * n and stale > 20  # the impairments really happened
+    assert proxy.counts["dropped"] > 0.15 * n and stale > 20  # the impairments really happened
     assert summary["rejected_by_reason"].get("stale", 0) == stale
     assert summary["accepted"] == len(proxy.delivered) - stale
     assert summary["last_seq"] == last

@@ -333,7 +333,7 @@ class ServiceRunner:
                 rl.velocity = fast.velocity.copy()
                 if change > 1e-9:
                     self.stats.rate_limited_ticks += 1
-                sp = Setpoint(pose, rl.lengths.copy())
+                sp = Setpoint(pose, rl.lengths)  # (Setpoint keeps its own copies)
                 self._last_safe = sp
                 self._use = use
                 return sp
