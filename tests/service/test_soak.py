@@ -41,7 +41,7 @@ def test_ten_minutes_against_the_mock_rig(tmp_path):
         cfg.write_text(
             f"[service]\nrate_hz = 100.0\nduration_s = {seconds}\nstatus_interval_s = 0.0\n"
             f'[link]\nurl = "udp://127.0.0.1:{rig.port}"\n'
-            f'[telemetry]\nfile = "{tele}"\ncapacity_s = {seconds + 120}\n'
+            f'[telemetry]\nfile = "{tele}"\n'
         )
         svc = subprocess.Popen(
             [sys.executable, "-m", "seacue", "run", "--config", str(cfg), "--json", "--no-keys"],

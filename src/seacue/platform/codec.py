@@ -237,6 +237,9 @@ class RigStatus:
         from the lengths by forward kinematics).
     seq : int or None
         Sequence number of the last command the rig applied, if the protocol has one.
+    foreign : bool
+        True if ``seq`` is not one this host sent, after one that it sent was applied:
+        another host commands the rig (the session latches a fault).
     """
 
     state: StatusState
@@ -246,6 +249,7 @@ class RigStatus:
     lengths: FloatArray | None = None
     pose: FloatArray | None = None
     seq: int | None = None
+    foreign: bool = False
 
 
 @runtime_checkable
@@ -286,6 +290,8 @@ class Phase(enum.Enum):
     ENGAGING = "engaging"
     SOFT_START = "soft_start"
     RUNNING = "running"
+    #: the service fades the cue to neutral before PARK (never a phase of the session itself)
+    PARK_FADE = "park_fade"
     PARKING = "parking"
     PARKED = "parked"
     FAULT = "fault"

@@ -54,6 +54,7 @@ from seacue.platform.codec import (
     reason_of,
 )
 from seacue.platform.geometry import StewartGeometry
+from seacue.wire import check_frame, seq_newer
 
 __all__ = [
     "COMMAND_MAGIC",
@@ -189,24 +190,6 @@ def encode_feedback(fb: Feedback) -> bytes:
     )
 
 
-def check_frame(data: bytes, size: int, magic: bytes) -> None:
-    """The checks every seacue datagram passes: its size, its 4-byte magic, and the CRC-32 in
-    its last four bytes (little-endian) over all bytes before them.
-
-    Raises
-    ------
-    ProtocolError
-        Whose message starts with the reason: ``size``, ``magic`` or ``crc``.
-    """
-    if len(data) != size:
-        raise ProtocolError(f"size: expected {size} bytes, got {len(data)}")
-    if data[0:4] != magic:
-        raise ProtocolError(f"magic: expected {magic!r}, got {bytes(data[0:4])!r}")
-    (crc,) = _CRC.unpack_from(data, size - 4)
-    if zlib.crc32(data[0 : size - 4]) != crc:
-        raise ProtocolError(f"crc: checksum does not match bytes 0..{size - 5}")
-
-
 def _unpack(data: bytes, magic: bytes) -> tuple:
     check_frame(data, MESSAGE_SIZE, magic)
     fields = _BODY.unpack_from(data, 0)
@@ -241,14 +224,6 @@ def decode_feedback(data: bytes) -> Feedback:
     except ValueError:
         raise ProtocolError(f"state: unknown rig state {state}") from None
     return Feedback(seq, t_us, st, Fault(faults & 0x0F), rejected, tuple(lengths))  # type: ignore[arg-type]
-
-
-def seq_newer(seq: int, last: int | None) -> bool:
-    """True if ``seq`` is newer than ``last`` modulo 2^32 (serial-number arithmetic)."""
-    if last is None:
-        return True
-    d = (seq - last) & 0xFFFFFFFF
-    return 0 < d < 0x80000000
 
 
 class CommandReceiver:

@@ -8,8 +8,10 @@ it runs as it is against ``seacue mock-rig`` on its default port.
 
 from __future__ import annotations
 
+import logging
 import math
 import tomllib
+import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -28,12 +30,15 @@ __all__ = [
     "EngageSettings",
     "LimitSettings",
     "LinkSettings",
+    "PlausibleSettings",
     "ServiceConfig",
     "SourceSettings",
     "TelemetrySettings",
     "load_config",
     "parse_config",
 ]
+
+log = logging.getLogger(__name__)
 
 TABLES = (
     "service",
@@ -49,6 +54,35 @@ TABLES = (
 )
 SOURCE_KINDS = ("ship", "udp", "replay")
 PROTOCOLS = ("native", "moog", "template")
+
+
+@dataclass(frozen=True)
+class PlausibleSettings:
+    """Physical ranges that vehicle-motion input must lie in; a sample outside any of them is
+    rejected and counted (by reason) and never reaches the washout.
+
+    The defaults are beyond what a ship's bridge can see (docs/safety.md says why each):
+
+    Parameters
+    ----------
+    f_max_mps2 : float
+        Largest magnitude of each specific-force component [m/s^2] (default 30, about 3 g).
+    omega_max_rad_s : float
+        Largest magnitude of each angular-velocity component [rad/s] (default 2).
+    roll_pitch_max_deg : float
+        Largest roll and pitch magnitude [deg] (default 60).
+    f_rate_max_mps3 : float
+        Largest change of a specific-force component between two accepted samples, per
+        second of their time stamps [m/s^3] (default 500).
+    omega_rate_max_rad_s2 : float
+        The same for the angular velocity [rad/s^2] (default 50).
+    """
+
+    f_max_mps2: float = 30.0
+    omega_max_rad_s: float = 2.0
+    roll_pitch_max_deg: float = 60.0
+    f_rate_max_mps3: float = 500.0
+    omega_rate_max_rad_s2: float = 50.0
 
 
 @dataclass(frozen=True)
@@ -76,6 +110,28 @@ class SourceSettings:
         A source silent this long [s] is stale: the cue fades to neutral.
     fade_s : float
         Duration of the fade to neutral and back [s].
+    plausible : PlausibleSettings
+        Ranges every input sample must lie in (``[source.plausible]``).
+    allow : tuple of str
+        For ``udp``: the senders accepted, ``"host"`` or ``"host:port"``; empty: the first
+        sender heard is latched (and logged) and the others are rejected.
+    key_file : str or None
+        For ``udp``: a shared key; then only motion input v2 (``SQM2``, HMAC) is accepted.
+    seq_forget_s : float
+        For ``udp``: after this long without an accepted sample [s], the receiver forgets
+        its last ``seq`` and time stamp (and a latched sender), so a restarted simulator is
+        heard again.
+    read_budget_us, read_max : float, int
+        For ``udp``: the most time [us] and datagrams one tick spends reading input; the
+        rest is dropped and counted.
+    resample : str
+        For ``udp``: ``"interpolate"`` (by the senders' time stamps, ``resample_delay_s``
+        behind), ``"extrapolate"`` (up to ``extrapolate_max_s`` ahead of the newest sample)
+        or ``"hold"`` (the newest sample as it is).
+    resample_delay_s : float
+        Interpolation delay [s]; 0 = one measured input period.
+    extrapolate_max_s : float
+        Longest extrapolation horizon [s].
     """
 
     kind: str = "ship"
@@ -90,17 +146,32 @@ class SourceSettings:
     acc_sign: float = 1.0
     stale_s: float = 0.25
     fade_s: float = 1.0
+    plausible: PlausibleSettings = field(default_factory=PlausibleSettings)
+    allow: tuple[str, ...] = ()
+    key_file: str | None = None
+    seq_forget_s: float = 2.0
+    read_budget_us: float = 500.0
+    read_max: int = 64
+    resample: str = "interpolate"
+    resample_delay_s: float = 0.0
+    extrapolate_max_s: float = 0.1
 
 
 @dataclass(frozen=True)
 class LinkSettings:
     """How to reach the rig: ``protocol`` (native, moog, template), ``url``
-    (``udp://host:port`` or ``serial:///dev/ttyX?baud=N``) and the feedback watchdog
-    ``feedback_timeout_s`` [s] (rigs with feedback)."""
+    (``udp://host:port`` or ``serial:///dev/ttyX?baud=N``), the feedback watchdog
+    ``feedback_timeout_s`` [s] (rigs with feedback), ``key_file`` (a shared key: native
+    protocol v2 with HMAC instead of v1), and the following-error bound: measured lengths
+    further than ``following_error_m`` [m] from the commanded ones (through the rig's
+    expected lag) for ``following_error_s`` [s] latch a fault."""
 
     protocol: str = "native"
     url: str = "udp://127.0.0.1:7701"
     feedback_timeout_s: float = 0.5
+    key_file: str | None = None
+    following_error_m: float = 0.02
+    following_error_s: float = 0.5
 
 
 @dataclass(frozen=True)
@@ -130,11 +201,13 @@ class LimitSettings:
 @dataclass(frozen=True)
 class TelemetrySettings:
     """Per-tick telemetry: ``file`` (None: off), ``format`` (``"csv"`` or ``"parquet"``, which
-    needs pyarrow), ``capacity_s`` (seconds kept in memory and written at the end) [s]."""
+    needs pyarrow), ``flush_s`` (rows are written to the file at least this often [s]).
+    ``capacity_s`` is accepted in a config with a deprecation warning and has no effect
+    (telemetry streams to the file)."""
 
     file: str | None = None
     format: str = "csv"
-    capacity_s: float = 3600.0
+    flush_s: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -208,7 +281,7 @@ def _table(doc: dict[str, Any], name: str, where: str) -> dict[str, Any]:
 def _source(doc: dict[str, Any], f: str) -> SourceSettings:
     t = _table(doc, "source", f)
     w = f"{f}: source"
-    check_keys(t, ("kind", "stale_s", "fade_s", "ship", "udp", "replay"), w)
+    check_keys(t, ("kind", "stale_s", "fade_s", "ship", "udp", "replay", "plausible"), w)
     kind = get_str(t, "kind", w, "ship", SOURCE_KINDS)
     kw: dict[str, Any] = {
         "kind": kind,
@@ -234,9 +307,59 @@ def _source(doc: dict[str, Any], f: str) -> SourceSettings:
     udp = t.get("udp", {})
     if not isinstance(udp, dict):
         raise ConfigError(f"{w}.udp must be a table")
-    check_keys(udp, ("listen",), f"{w}.udp")
-    listen = get_str(udp, "listen", f"{w}.udp", "127.0.0.1:7702")
-    kw["listen"] = _parse_url(f"udp://{listen}", f"{w}.udp.listen")["remote"]
+    wu = f"{w}.udp"
+    check_keys(
+        udp,
+        (
+            "listen",
+            "allow",
+            "key_file",
+            "seq_forget_s",
+            "read_budget_us",
+            "read_max",
+            "resample",
+            "resample_delay_s",
+            "extrapolate_max_s",
+        ),
+        wu,
+    )
+    listen = get_str(udp, "listen", wu, "127.0.0.1:7702")
+    kw["listen"] = _parse_url(f"udp://{listen}", f"{wu}.listen")["remote"]
+    allow = udp.get("allow", [])
+    if not isinstance(allow, list) or not all(isinstance(a, str) and a for a in allow):
+        raise ConfigError(f'{wu}.allow: expected a list of "host" or "host:port" strings')
+    kw["allow"] = tuple(allow)
+    kw["key_file"] = _relative(get_str(udp, "key_file", wu, None), f)
+    kw["seq_forget_s"] = get_float(udp, "seq_forget_s", wu, 0.05, 3600.0, 2.0)
+    kw["read_budget_us"] = get_float(udp, "read_budget_us", wu, 10.0, 100_000.0, 500.0)
+    kw["read_max"] = int(get_float(udp, "read_max", wu, 1, 10_000, 64))
+    kw["resample"] = get_str(
+        udp, "resample", wu, "interpolate", ("interpolate", "extrapolate", "hold")
+    )
+    kw["resample_delay_s"] = get_float(udp, "resample_delay_s", wu, 0.0, 1.0, 0.0)
+    kw["extrapolate_max_s"] = get_float(udp, "extrapolate_max_s", wu, 0.0, 1.0, 0.1)
+    pl = t.get("plausible", {})
+    if not isinstance(pl, dict):
+        raise ConfigError(f"{w}.plausible must be a table")
+    wp = f"{w}.plausible"
+    check_keys(
+        pl,
+        (
+            "f_max_mps2",
+            "omega_max_rad_s",
+            "roll_pitch_max_deg",
+            "f_rate_max_mps3",
+            "omega_rate_max_rad_s2",
+        ),
+        wp,
+    )
+    kw["plausible"] = PlausibleSettings(
+        f_max_mps2=get_float(pl, "f_max_mps2", wp, 10.0, 1000.0, 30.0),
+        omega_max_rad_s=get_float(pl, "omega_max_rad_s", wp, 0.01, 100.0, 2.0),
+        roll_pitch_max_deg=get_float(pl, "roll_pitch_max_deg", wp, 1.0, 90.0, 60.0),
+        f_rate_max_mps3=get_float(pl, "f_rate_max_mps3", wp, 1.0, 1e6, 500.0),
+        omega_rate_max_rad_s2=get_float(pl, "omega_rate_max_rad_s2", wp, 0.1, 1e5, 50.0),
+    )
     rep = t.get("replay", {})
     if not isinstance(rep, dict):
         raise ConfigError(f"{w}.replay must be a table")
@@ -263,10 +386,19 @@ def _source(doc: dict[str, Any], f: str) -> SourceSettings:
     if kind == "replay":
         if not kw["file"]:
             raise ConfigError(f'{w}.replay.file: required when source.kind = "replay"')
-        p = Path(kw["file"])
-        if not p.is_absolute() and f != "<defaults>" and not f.startswith("<"):
-            kw["file"] = str(Path(f).parent / p)
+        kw["file"] = _relative(kw["file"], f)
     return SourceSettings(**kw)
+
+
+def _relative(path: str | None, origin: str) -> str | None:
+    """A path from a config file, relative to that file's folder (as written if absolute or
+    if the config did not come from a file)."""
+    if not path:
+        return None
+    p = Path(path)
+    if p.is_absolute() or origin.startswith("<"):
+        return path
+    return str(Path(origin).parent / p)
 
 
 def parse_config(doc: dict[str, Any], origin: str = "<config>", text: str = "") -> ServiceConfig:
@@ -299,13 +431,27 @@ def parse_config(doc: dict[str, Any], origin: str = "<config>", text: str = "") 
         kw["template"] = TemplateConfig.from_dict(_table(doc, "template", f), f"{f}: template")
     ln = _table(doc, "link", f)
     w = f"{f}: link"
-    check_keys(ln, ("protocol", "url", "feedback_timeout_s"), w)
+    check_keys(
+        ln,
+        (
+            "protocol",
+            "url",
+            "feedback_timeout_s",
+            "key_file",
+            "following_error_m",
+            "following_error_s",
+        ),
+        w,
+    )
     url = get_str(ln, "url", w, "udp://127.0.0.1:7701")
     _parse_url(url, f"{w}.url")  # type: ignore[arg-type]
     kw["link"] = LinkSettings(
         protocol=get_str(ln, "protocol", w, "native", PROTOCOLS),  # type: ignore[arg-type]
         url=url,  # type: ignore[arg-type]
         feedback_timeout_s=get_float(ln, "feedback_timeout_s", w, 0.02, 30.0, 0.5),
+        key_file=_relative(get_str(ln, "key_file", w, None), f),
+        following_error_m=get_float(ln, "following_error_m", w, 0.001, 1.0, 0.02),
+        following_error_s=get_float(ln, "following_error_s", w, 0.02, 30.0, 0.5),
     )
     en = _table(doc, "engage", f)
     w = f"{f}: engage"
@@ -329,12 +475,20 @@ def parse_config(doc: dict[str, Any], origin: str = "<config>", text: str = "") 
     )
     te = _table(doc, "telemetry", f)
     w = f"{f}: telemetry"
-    check_keys(te, ("file", "format", "capacity_s"), w)
+    check_keys(te, ("file", "format", "flush_s", "capacity_s"), w)
     file = get_str(te, "file", w, "") or None
+    if "capacity_s" in te:
+        get_float(te, "capacity_s", w, 1.0, 86400.0)  # still checked, then ignored
+        warnings.warn(
+            f"{w}.capacity_s is deprecated and has no effect: telemetry streams to the file",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        log.warning("%s.capacity_s is deprecated and has no effect (telemetry streams)", w)
     kw["telemetry"] = TelemetrySettings(
         file=file,
         format=get_str(te, "format", w, "csv", ("csv", "parquet")),  # type: ignore[arg-type]
-        capacity_s=get_float(te, "capacity_s", w, 1.0, 86400.0, 3600.0),
+        flush_s=get_float(te, "flush_s", w, 0.05, 1.0, 1.0),
     )
     cfg = ServiceConfig(**kw)
     lo, hi = cfg.geometry.stroke
@@ -395,6 +549,21 @@ preset = "seaway"          # built-in scenario: "seaway", "calm-turn", "yacht-be
 
 [source.udp]
 listen = "127.0.0.1:7702"  # vehicle-motion input v1 (56 bytes) or JSON lines (docs/protocol.md)
+allow = []                 # senders accepted, "host" or "host:port"; [] = the first one heard
+# key_file = "motion.key"  # shared key: accept only motion input v2 (SQM2, HMAC-SHA256)
+seq_forget_s = 2.0         # no accepted sample for this long [s]: forget the last seq and sender
+read_budget_us = 500.0     # most time one tick spends reading input [us]; the rest is dropped
+read_max = 64              # most datagrams one tick reads
+resample = "interpolate"   # "interpolate" (by time stamp), "extrapolate" or "hold"
+resample_delay_s = 0.0     # interpolation delay [s]; 0 = one measured input period
+extrapolate_max_s = 0.1    # longest extrapolation horizon [s]
+
+[source.plausible]         # input outside these is rejected and counted (docs/safety.md)
+f_max_mps2 = 30.0          # each specific-force component [m/s^2]
+omega_max_rad_s = 2.0      # each angular-velocity component [rad/s]
+roll_pitch_max_deg = 60.0  # roll and pitch [deg]
+f_rate_max_mps3 = 500.0    # change of specific force between samples [m/s^3]
+omega_rate_max_rad_s2 = 50.0 # change of angular velocity between samples [rad/s^2]
 
 [source.replay]
 # file = "motion.csv"      # a VehicleMotion CSV (seacue) or an IMU log (docs/imu.md)
@@ -418,6 +587,9 @@ preset = "ship"            # "ship" (attitude channel), "ship-classical", "fligh
 protocol = "native"        # "native", "moog" (then a [moog] table) or "template" ([template])
 url = "udp://127.0.0.1:7701"   # or "serial:///dev/ttyUSB0?baud=115200"
 feedback_timeout_s = 0.5   # rig silent this long while moving: park and latch a fault
+# key_file = "rig.key"     # shared key: native protocol v2 (HMAC-SHA256) instead of v1
+following_error_m = 0.02   # measured lengths this far from the commanded ones [m] ...
+following_error_s = 0.5    # ... for this long [s]: park and latch a fault
 
 [engage]
 soft_start_s = 5.0         # blend the washout in after the rig reports ENGAGED [s]
@@ -434,5 +606,5 @@ rate_limiter = true        # actuator velocity and acceleration limits of the ri
 [telemetry]
 file = ""                  # e.g. "run.csv" (or .parquet with format = "parquet")
 format = "csv"
-capacity_s = 3600.0        # seconds of ticks kept in memory and written at the end
+flush_s = 1.0              # rows reach the file at least this often [s]
 """

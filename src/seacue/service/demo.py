@@ -37,7 +37,7 @@ def demo_config(
         duration_s=float(duration_s),
         status_interval_s=0.0,
         link=replace(base.link, url=f"udp://127.0.0.1:{port}"),
-        telemetry=TelemetrySettings(file=telemetry, capacity_s=duration_s + 60.0),
+        telemetry=TelemetrySettings(file=telemetry),
         origin="seacue demo (embedded defaults)",
     )
 

@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seacue.errors import ProtocolError
-from seacue.platform.native import check_frame, seq_newer
+from seacue.wire import check_frame, seq_newer
 
 __all__ = [
     "MOTION_MAGIC",

@@ -196,7 +196,7 @@ class ServiceRunner:
         self.transport = transport
         self.status_cb = status
         self.keys = keys
-        cap = round(cfg.telemetry.capacity_s * cfg.rate_hz)
+        cap = round(3600.0 * cfg.rate_hz)
         self.telemetry = TelemetryRecorder(cap) if cfg.telemetry.file else None
         self.stats = RunStats()
         self._lo = g.stroke[0] + margin
