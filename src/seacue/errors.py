@@ -18,7 +18,16 @@ class MotionDataError(SeacueError):
 
 
 class ProtocolError(SeacueError):
-    """A message on a rig or motion-input link is malformed (size, magic, CRC, kind, value)."""
+    """A message on a rig or motion-input link is malformed (size, magic, CRC, kind, value),
+    or a setpoint cannot be encoded (outside what the protocol carries).
+
+    ``reason`` is a short word for counters (``size``, ``crc``, ``envelope``, ``stroke``,
+    ...): given, or the start of the message up to its first colon.
+    """
+
+    def __init__(self, message: str, reason: str | None = None) -> None:
+        super().__init__(message)
+        self.reason = reason if reason is not None else message.split(":", 1)[0]
 
 
 class KinematicsError(SeacueError):

@@ -81,7 +81,12 @@ def test_gate_holds_last_safe_setpoint_and_counts(service_tools):
         if sum(runner.stats.held_unsafe.values()) > before:
             held_at.append(k)
     assert runner.session.phase.value == "running"
-    assert dict(runner.stats.held_unsafe) == {"nonfinite": 2, "out_of_stroke": 3}
+    # A non-finite washout output is a broken filter state: discarded, the washout reset and
+    # the cue faded out and back (twice: the second NaN comes after the recovery); an
+    # off-stroke pose is held (three ticks).
+    assert dict(runner.stats.held_unsafe) == {"out_of_stroke": 3}
+    assert runner.stats.washout_resets == 2
+    assert runner.summary()["input_rejected"] == {"washout_state": 2}
     lo, hi = GEOM.stroke
     margin = cfg.limits.stroke_margin_m
     for cmd in link.commands:
@@ -90,7 +95,7 @@ def test_gate_holds_last_safe_setpoint_and_counts(service_tools):
     # Each held tick sends exactly the setpoint of the tick before it (the last safe one),
     # while the cue around it moves.
     lengths = np.array([s.lengths for s in sent])
-    assert len(held_at) == 5 and held_at[1] == held_at[0] + 1
+    assert len(held_at) == 3 and held_at[1] == held_at[0] + 1
     for k in held_at:
         np.testing.assert_array_equal(lengths[k], lengths[k - 1])
     k0 = held_at[0]

@@ -67,6 +67,7 @@ def test_input_stops_fades_resumes_and_sigterm_parks(tmp_path, service_tools):
         "engaging",
         "soft_start",
         "running",
+        "park_fade",
         "parking",
         "parked",
     ]

@@ -56,9 +56,10 @@ import functools
 import logging
 import math
 import struct
-from collections import Counter
+from collections import Counter, deque
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -66,6 +67,9 @@ from numpy.typing import ArrayLike, NDArray
 from seacue.errors import KinematicsError, ProtocolError, SeacueError
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
+
+if TYPE_CHECKING:
+    from seacue.platform.gate import FollowingMonitor, MotionGate
 
 _F32 = struct.Struct("<f")
 
@@ -123,7 +127,9 @@ def float32_within(
     out = []
     for x in v.tolist():
         if not lo <= x <= hi:  # NaN fails too
-            raise ProtocolError(f"{what} outside the stroke [{lo}, {hi}] m: {v.tolist()}")
+            raise ProtocolError(
+                f"{what} outside the stroke [{lo}, {hi}] m: {v.tolist()}", reason="stroke"
+            )
         w = _F32.unpack(_F32.pack(x - offset))[0]
         if not lo <= w + offset <= hi:
             break
@@ -136,7 +142,10 @@ def float32_within(
     wire = np.where(back < lo, np.nextafter(wire, np.float32(np.inf)), wire)
     back = wire.astype(np.float64) + offset
     if np.any(back < lo) or np.any(back > hi):
-        raise ProtocolError(f"{what} cannot be sent as float32 inside [{lo}, {hi}] m: {v.tolist()}")
+        raise ProtocolError(
+            f"{what} cannot be sent as float32 inside [{lo}, {hi}] m: {v.tolist()}",
+            reason="stroke",
+        )
     return tuple(wire.tolist())
 
 
@@ -300,6 +309,22 @@ class Phase(enum.Enum):
 #: Fault names that mean the rig stopped following the host's commands.
 _TIMEOUT_FAULTS = frozenset({"COMMAND_TIMEOUT", "WATCHDOG"})
 
+#: Fault bits that latch a session fault when a running rig reports them in this many
+#: statuses within one second, and what that means. One stroke rejection can be a single bad
+#: datagram; three in a second mean the host's stroke is not the rig's. A native rig reports
+#: VELOCITY_LIMIT when its servo asks for more than its speed limit; in a quarter of the
+#: statuses of a second (about 25 at the rig's reply rate of one per command at 100 Hz) it
+#: means the service's [rig] limits exceed the rig's. Moog's CMD_RANGE_ERR and ENVELOPE
+#: latch a fault on the MBC itself (its state becomes FAULT), which ends the run anyway.
+REPEAT_FAULTS: dict[str, tuple[int, str]] = {
+    "OUT_OF_STROKE": (3, "the rig rejects the host's lengths (check [rig] stroke)"),
+    "VELOCITY_LIMIT": (
+        25,
+        "the rig is held at its speed limit (the service's [rig] max_velocity or "
+        "max_acceleration exceed the rig's)",
+    ),
+}
+
 
 class _Ramp:
     """Lengths on a straight line from ``start`` to ``goal`` with no actuator faster than
@@ -449,6 +474,8 @@ class RigSession:
     engage_time_s: float = 2.0
     feedback_timeout_s: float = 0.5
     ramp_speed: float = 0.02
+    gate: MotionGate | None = None
+    following: FollowingMonitor | None = None
     phase: Phase = field(default=Phase.CONNECTING, init=False)
     status: RigStatus | None = field(default=None, init=False)
     error: str | None = field(default=None, init=False)
@@ -477,6 +504,22 @@ class RigSession:
         self._engage_req = False
         self._park_req = False
         self._ramp: _Ramp | None = None
+        #: Setpoints a codec refused, by reason (``envelope``, ``stroke``, ``range``,
+        #: ``nonfinite``); frames the gate stopped, by reason; rig fault bits seen, by name.
+        self.codec_refusals: Counter[str] = Counter()
+        self.gate_interventions: Counter[str] = Counter()
+        self.rig_faults: Counter[str] = Counter()
+        #: This tick: the codec's refusal and the gate's interventions ("" if none); True if
+        #: what was sent differs from the live setpoint, so the caller's limiter chain must
+        #: restart from :attr:`sent` (see :meth:`tick`).
+        self.refusal = ""
+        self.intervention = ""
+        self.resync = False
+        #: The last motion frame sent, as the rig reads it (lengths; the pose where known).
+        self.sent: Setpoint = self._last_safe
+        self._fk_guess: FloatArray | None = None
+        self._events: dict[str, deque[float]] = {}
+        self._ramp_extra = 0
 
     # -- operator -------------------------------------------------------------------------------
 
@@ -524,6 +567,8 @@ class RigSession:
         self._since = now
 
     def _fault(self, now: float, why: str) -> None:
+        if self.following is not None:
+            self.following.stop()
         if self.phase is not Phase.FAULT:
             log.error("rig session fault: %s", why)
             self.error = why
@@ -543,17 +588,47 @@ class RigSession:
         if st.seq is not None and st.seq != self._seq:
             self._seq = st.seq
             self._seq_t = now
+        for name in st.faults:
+            self.rig_faults[name] += 1
         if self.phase is Phase.FAULT:
             return
         faults = f" {', '.join(st.faults)}" if st.faults else ""
-        if st.state is StatusState.FAULT:
+        moving = self.phase in (Phase.SOFT_START, Phase.RUNNING)
+        if st.foreign:
+            self._fault(
+                now,
+                f"another host commands the rig (it applied seq {st.seq}, which this host "
+                "did not send)",
+            )
+        elif st.state is StatusState.FAULT:
             self._fault(now, f"rig reports {st.state_name}{faults}")
-        elif self.phase in (Phase.SOFT_START, Phase.RUNNING) and (
+        elif moving and (
             st.state is not StatusState.ENGAGED or _TIMEOUT_FAULTS.intersection(st.faults)
         ):
             self._fault(
                 now, f"rig reports {st.state_name}{faults} while the session is {self.phase.value}"
             )
+        elif moving:
+            why = self._repeated(st, now)
+            if why is None and st.lengths is not None and self.following is not None:
+                why = self.following.measured(st.lengths, now)
+            if why is not None:
+                self._fault(now, why)
+
+    def _repeated(self, st: RigStatus, now: float) -> str | None:
+        """A message if a fault bit of :data:`REPEAT_FAULTS` has been reported too often
+        within the last second."""
+        for name in st.faults:
+            rule = REPEAT_FAULTS.get(name)
+            if rule is None:
+                continue
+            times = self._events.setdefault(name, deque())
+            times.append(now)
+            while times and now - times[0] > 1.0:
+                times.popleft()
+            if len(times) >= rule[0]:
+                return f"rig reported {name} in {len(times)} statuses within 1 s: {rule[1]}"
+        return None
 
     def _watchdogs(self, now: float) -> None:
         ph = self.phase
@@ -574,8 +649,17 @@ class RigSession:
                 )
 
     def tick(self, now: float, live: Setpoint, statuses: list[RigStatus] | None = None) -> bytes:
-        """One sample at time ``now`` [s]; returns the bytes to send (may be empty)."""
+        """One sample at time ``now`` [s]; returns the bytes to send (may be empty).
+
+        Afterwards :attr:`refusal`, :attr:`intervention` and :attr:`resync` say whether the
+        codec refused the live setpoint or the gate changed the frame this tick; when
+        :attr:`resync` is True, :attr:`sent` (and ``gate.velocity``) is where the rig was
+        sent instead, and the caller restarts its limiter chain from there.
+        """
         c = self.codec
+        self.refusal = ""
+        self.intervention = ""
+        self.resync = False
         if not self.transitions:
             self.transitions.append((now, self.phase))
             self._since = now
@@ -599,6 +683,8 @@ class RigSession:
                 self._ramp = _Ramp(
                     self.geometry, self._rest, self._neutral.lengths, self.ramp_speed, now
                 )
+                if self.gate is not None:
+                    self.gate.reset(self._rest.lengths, self._rest.pose)
                 ph = Phase.ENGAGING
             else:
                 return c.idle(self._neutral)
@@ -620,8 +706,7 @@ class RigSession:
                     self._ramp = None
                     self._begin_soft_start(now)
                 else:
-                    self._last_safe = sp
-                    return c.engage(sp)
+                    return self._gated(sp, c.engage, ramp=True)
         if self.phase is Phase.SOFT_START:
             if self._park_req:
                 return self._begin_park(now)
@@ -651,10 +736,20 @@ class RigSession:
 
     def _begin_soft_start(self, now: float) -> None:
         self._run_t = now
+        if self.codec.has_feedback:
+            # The rig moved itself to neutral and is at rest there: every motion frame from
+            # now on is judged against that.
+            self._last_safe = self.sent = self._neutral
+            if self.gate is not None:
+                self.gate.reset(self._neutral.lengths, self._neutral.pose)
+        if self.following is not None:
+            self.following.reset(self.sent.lengths)
         self._set(Phase.SOFT_START, now)
 
     def _begin_park(self, now: float) -> bytes:
         self._park_req = False
+        if self.following is not None:
+            self.following.stop()
         self._set(Phase.PARKING, now)
         if self.codec.has_feedback:
             return self.codec.park(self._last_safe)
@@ -667,21 +762,111 @@ class RigSession:
         if self._ramp is None:
             return self.codec.park(self._last_safe)
         sp, done = self._ramp.at(now)
-        self._last_safe = sp
         if not done:
-            return self.codec.motion(sp)
+            return self._gated(sp, self.codec.motion, ramp=True)
+        gate = self.gate
+        if gate is not None and float(np.max(np.abs(gate.lengths - sp.lengths))) > 1e-6:
+            # The gate slowed the ramp: it goes on (for at most 2 s more) until the frames
+            # sent reach the end.
+            self._ramp_extra += 1
+            if self._ramp_extra * gate.dt < 2.0:
+                return self._gated(sp, self.codec.motion, ramp=True)
+            log.warning("the ramp's end %s was not reached within 2 s", sp.lengths.tolist())
+        self._ramp_extra = 0
         self._ramp = None
+        self._last_safe = sp
         if then is not None:
             self._set(then, now)
         return self.codec.park(sp)
 
     def _motion(self, sp: Setpoint) -> bytes:
+        """A motion frame for the live setpoint: refused setpoints are counted and replaced
+        by a frame toward rest from what was sent; every frame passes the gate."""
         if not sp.finite:
+            return self._refused("nonfinite", "the live setpoint is not finite")
+        return self._gated(sp, self.codec.motion)
+
+    def _refused(self, reason: str, detail: str) -> bytes:
+        self.codec_refusals[reason] += 1
+        self.refusal = reason
+        n = self.codec_refusals[reason]
+        if n & (n - 1) == 0:  # the 1st, 2nd, 4th ... time: no flood at the tick rate
+            log.warning(
+                "setpoint refused by the %s codec (%s; %d so far): ramping to rest from the "
+                "last frame sent",
+                self.codec.name,
+                detail,
+                n,
+            )
+        return self._brake(None)
+
+    def _gated(
+        self, sp: Setpoint, encode: Callable[[Setpoint], bytes], ramp: bool = False
+    ) -> bytes:
+        """Encode ``sp`` with ``encode`` and pass the frame through the gate (refusals and
+        gate failures become a limited frame from what was sent)."""
+        try:
+            data = encode(sp)
+        except (ProtocolError, KinematicsError) as exc:
+            if ramp:  # a ramp frame lies between two safe setpoints: a bug if refused
+                log.error("ramp frame refused by the %s codec: %s", self.codec.name, exc)
+            reason = exc.reason if isinstance(exc, ProtocolError) else "kinematics"
+            return self._refused(reason, str(exc))
+        gate = self.gate
+        if gate is None:
+            self._last_safe = self.sent = sp
+            return data
+        lengths, pose = self.codec.wire_values(data)
+        why = gate.check(lengths, pose)
+        if why is None:
+            self._commit(lengths, pose, sp)
+            return data
+        self.gate_interventions[why] += 1
+        self.intervention = why
+        n = self.gate_interventions[why]
+        if n & (n - 1) == 0:
+            log.warning(
+                "last gate: a %s frame broke the %s limit (%d so far): sending a limited frame",
+                self.codec.name,
+                why,
+                n,
+            )
+        return self._brake(lengths)
+
+    def _commit(self, lengths: FloatArray, pose: FloatArray | None, sp: Setpoint) -> None:
+        assert self.gate is not None
+        self.gate.commit(lengths, pose)
+        if self.following is not None:
+            self.following.commanded(lengths)
+        self._last_safe = self.sent = Setpoint(sp.pose if pose is None else pose, lengths)
+
+    def _brake(self, target: FloatArray | None) -> bytes:
+        """The frame to send instead of a refused or gated one: one limited step from the
+        frames sent toward ``target`` (or toward rest), or, if even that cannot be sent, the
+        last frame again (counted as ``hold``)."""
+        self.resync = True
+        gate = self.gate
+        if gate is None:
             return self.codec.hold(self._last_safe)
+        lengths = gate.limited(target)
+        try:
+            pose = forward_kinematics(self.geometry, lengths, guess=self._fk_guess)
+            self._fk_guess = pose
+        except KinematicsError:
+            pose = self.sent.pose
+        sp = Setpoint(pose, lengths)
         try:
             data = self.codec.motion(sp)
-        except (ProtocolError, KinematicsError) as exc:
-            log.warning("setpoint refused by the %s codec (%s): holding", self.codec.name, exc)
-            return self.codec.hold(self._last_safe)
-        self._last_safe = sp
+            wl, wp = self.codec.wire_values(data)
+            ok = gate.check(wl, wp) is None
+        except (ProtocolError, KinematicsError):
+            ok = False
+        if ok:
+            self._commit(wl, wp, sp)
+            return data
+        self.gate_interventions["hold"] += 1
+        self.intervention = self.intervention or "hold"
+        data = self.codec.hold(self._last_safe)
+        wl, wp = self.codec.wire_values(data)
+        self._commit(wl, wp, self._last_safe)
         return data

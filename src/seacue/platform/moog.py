@@ -311,6 +311,11 @@ class MoogConfig:
         LENGTH_MODE sends ``length - length_offset`` [m].
     engage_word : {"start", "engage"}
         START (175; heave may be the neutral heave) as MCIS does, or ENGAGE (180; all DOF 0).
+    max_linear_rate, max_angular_rate : float
+        DOF mode: the largest surge, sway and heave rate [m/s] and roll, pitch and yaw rate
+        [rad/s] the last gate lets a frame imply (defaults 0.5 m/s and 0.7 rad/s, about
+        40 deg/s: the upper end of the 6DOF2000E figures that public sources quote from
+        memory, unverified; take the real ones from the MBC's documentation).
     """
 
     mode: str = "dof"
@@ -319,6 +324,8 @@ class MoogConfig:
     envelope: tuple[tuple[float, float], ...] = DEFAULT_ENVELOPE
     length_offset: float = 0.0
     engage_word: str = "start"
+    max_linear_rate: float = 0.5
+    max_angular_rate: float = 0.7
 
     def __post_init__(self) -> None:
         if self.mode not in ("dof", "length"):
@@ -344,6 +351,11 @@ class MoogConfig:
         if self.engage_word == "engage" and any(neutral):
             raise ConfigError("moog.neutral must be all zero for ENGAGE (use engage = 'start')")
         object.__setattr__(self, "length_offset", float(self.length_offset))
+        for name in ("max_linear_rate", "max_angular_rate"):
+            v = float(getattr(self, name))
+            if not (math.isfinite(v) and v > 0.0):
+                raise ConfigError(f"moog.{name} must be > 0, got {v}")
+            object.__setattr__(self, name, v)
 
     @classmethod
     def from_dict(cls, table: dict[str, Any], where: str = "moog") -> MoogConfig:
@@ -357,6 +369,8 @@ class MoogConfig:
             "envelope_hi",
             "length_offset",
             "engage",
+            "max_linear_rate",
+            "max_angular_rate",
         )
         check_keys(table, keys, where)
         kw: dict[str, Any] = {}
@@ -374,6 +388,10 @@ class MoogConfig:
             kw["envelope"] = tuple(zip(lo, hi, strict=True))
         if "length_offset" in table:
             kw["length_offset"] = get_float(table, "length_offset", where, -10.0, 10.0)
+        if "max_linear_rate" in table:
+            kw["max_linear_rate"] = get_float(table, "max_linear_rate", where, 1e-3, 10.0)
+        if "max_angular_rate" in table:
+            kw["max_angular_rate"] = get_float(table, "max_angular_rate", where, 1e-3, 20.0)
         try:
             return cls(**kw)
         except ConfigError as exc:
@@ -462,7 +480,9 @@ class MoogCodec:
             dof = cfg.pose_to_dof(sp.pose)
             bad = cfg.outside_envelope(dof)
             if bad:
-                raise ProtocolError(f"pose outside the Moog envelope in {', '.join(bad)}")
+                raise ProtocolError(
+                    f"pose outside the Moog envelope in {', '.join(bad)}", reason="envelope"
+                )
             return dof
         assert self.geometry is not None  # checked in __init__
         # Checked as the MBC reads them: float32(length - offset) + offset in the stroke.
@@ -502,6 +522,51 @@ class MoogCodec:
     def park(self, sp: Setpoint) -> bytes:
         """PARK (the values are ignored by the MBC; neutral is sent)."""
         return encode_frame(MCW.PARK, self._neutral_values())
+
+    # -- what the motion gate needs (seacue.platform.gate) -----------------------------------
+
+    @property
+    def length_band(self) -> tuple[float, float] | None:
+        """The lengths a frame can carry [m] (length mode: the stroke; DOF mode: None, the
+        envelope is a pose box)."""
+        if self.config.mode == "length" and self.geometry is not None:
+            return self.geometry.stroke
+        return None
+
+    @property
+    def pose_box(self) -> FloatArray | None:
+        """DOF mode: the envelope as bounds of seacue's pose ``[x, y, z, roll, pitch, yaw]``
+        about neutral, shape (6, 2) [m, rad]; None in length mode."""
+        if self.config.mode != "dof":
+            return None
+        box = np.empty((6, 2))
+        for j, (lo, hi) in enumerate(self.config.envelope):
+            i = _POSE_INDEX[j]
+            sign = self.config.heave_sign if j == 2 else 1.0
+            box[i] = (lo, hi) if sign > 0 else (-hi, -lo)
+        return box
+
+    @property
+    def dof_rate_max(self) -> FloatArray | None:
+        """DOF mode: the largest rate of each pose component [m/s, rad/s]."""
+        if self.config.mode != "dof":
+            return None
+        lin, ang = self.config.max_linear_rate, self.config.max_angular_rate
+        return np.array([lin, lin, lin, ang, ang, ang])
+
+    @property
+    def resolution(self) -> float:
+        """Float32 spacing of the values on the wire, as lengths [m] (an upper bound)."""
+        return 1e-6 if self.config.mode == "dof" else 4.8e-7
+
+    def wire_values(self, data: bytes) -> tuple[FloatArray, FloatArray | None]:
+        """The lengths [m] (and, in DOF mode, the pose) the MBC reads from ``data``."""
+        _mcw, values = decode_frame(data)
+        if self.config.mode == "dof":
+            pose = self.config.dof_to_pose(values)
+            assert self.geometry is not None  # the service always passes it
+            return inverse_kinematics(self.geometry, pose), pose
+        return np.array(values) + self.config.length_offset, None
 
     def decode(self, data: bytes) -> list[RigStatus]:
         """The status in one 40-byte response (empty list if rejected)."""

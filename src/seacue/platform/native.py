@@ -381,6 +381,22 @@ class NativeCodec:
         """PARK with the last safe lengths."""
         return self._cmd(Kind.PARK, sp)
 
+    # -- what the motion gate needs (seacue.platform.gate) -----------------------------------
+
+    @property
+    def length_band(self) -> tuple[float, float] | None:
+        """The lengths a command can carry [m] (the stroke, if known)."""
+        return self.stroke
+
+    pose_box = None  #: native commands carry no pose
+    dof_rate_max = None
+    #: Float32 spacing of lengths below 4 m [m].
+    resolution = 4.8e-7
+
+    def wire_values(self, data: bytes) -> tuple[np.ndarray, None]:
+        """The lengths [m] the rig reads from the command ``data``, and no pose."""
+        return np.array(decode_command(data).lengths), None
+
     def _in_order(self, fb: Feedback) -> bool:
         last = self._last_fb
         if last is not None:

@@ -463,6 +463,7 @@ class TemplateCodec:
         park.setflags(write=False)
         self.park_values = park
         self.rejected: Counter[str] = Counter()
+        self._wire = np.full(6, np.nan)
 
     @property
     def _bounds(self) -> tuple[float, float]:
@@ -479,7 +480,9 @@ class TemplateCodec:
         v = np.asarray(values, dtype=np.float64).reshape(6)
         lo, hi = self._bounds
         if not (np.all(np.isfinite(v)) and np.all(v >= lo) and np.all(v <= hi)):
-            raise ProtocolError(f"template values must lie in [{lo}, {hi}], got {v.tolist()}")
+            raise ProtocolError(
+                f"template values must lie in [{lo}, {hi}], got {v.tolist()}", reason="range"
+            )
         top = self.format.max_value
         frac = (v - self.lo) / (self.hi - self.lo)
         k = np.clip(np.rint(frac * top), 0, top)
@@ -490,9 +493,31 @@ class TemplateCodec:
         if np.any(k < 0) or np.any(k > top) or np.any(back < lo) or np.any(back > hi):
             raise ProtocolError(
                 f"template values {v.tolist()} cannot be quantised to {self.config.bits} bits "
-                f"inside [{lo}, {hi}]"
+                f"inside [{lo}, {hi}]",
+                reason="range",
             )
+        self._wire = back
         return [int(c) for c in k]
+
+    # -- what the motion gate needs (seacue.platform.gate) -----------------------------------
+
+    @property
+    def length_band(self) -> tuple[float, float]:
+        """The lengths a frame can carry [m]: the value range, narrowed to the stroke."""
+        return self._bounds
+
+    @property
+    def resolution(self) -> float:
+        """One count [m]."""
+        return abs(self.hi - self.lo) / self.format.max_value
+
+    pose_box = None  #: template frames carry no pose
+    dof_rate_max = None
+
+    def wire_values(self, data: bytes) -> tuple[FloatArray, FloatArray | None]:
+        """The lengths [m] the controller reads from ``data``, the frame just encoded by
+        :meth:`motion` (after quantisation), and no pose."""
+        return self._wire.copy(), None
 
     def values(self, counts: ArrayLike) -> FloatArray:
         """Integers -> actuator values (the inverse of :meth:`counts`, to the resolution);

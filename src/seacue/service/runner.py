@@ -40,6 +40,7 @@ where ``r`` resets the latch and ``e`` engages again.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import os
@@ -56,6 +57,7 @@ from seacue.cueing.classical import ClassicalWashout
 from seacue.cueing.washfast import CompiledWashout, compiled_washout
 from seacue.errors import ConfigError, KinematicsError
 from seacue.platform.codec import Phase, RigCodec, RigSession, RigStatus, Setpoint, StatusState
+from seacue.platform.gate import FollowingMonitor, MotionGate
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
 from seacue.platform.limitfast import compiled_limit
@@ -78,8 +80,9 @@ class ExitCode:
 
     OK = 0  #: stopped and parked
     CONFIG = 2  #: bad configuration or input (nothing was sent)
-    FAULT = 3  #: a fault was latched (rig fault or lost feedback); the rig was told to park
+    FAULT = 3  #: a fault was latched (rig fault, lost feedback, an internal error); parked
     NOT_PARKED = 4  #: the rig did not report PARKED within the park timeout
+    NO_INPUT = 5  #: input arrived but every sample was rejected (nothing was cued)
 
 
 def make_codec(cfg: ServiceConfig) -> RigCodec:
@@ -90,7 +93,7 @@ def make_codec(cfg: ServiceConfig) -> RigCodec:
 
         # No geometry: forward kinematics of every feedback would cost ~50 us per tick; the
         # stroke still guards every command on the wire.
-        return NativeCodec(None, stroke=g.stroke)
+        return NativeCodec(None, stroke=g.stroke, **_native_key(cfg))
     if cfg.link.protocol == "moog":
         from seacue.platform.moog import MoogCodec
 
@@ -100,6 +103,40 @@ def make_codec(cfg: ServiceConfig) -> RigCodec:
 
         return TemplateCodec(cfg.template, g.stroke, geometry=g)
     raise ConfigError(f"link.protocol: unknown protocol {cfg.link.protocol!r}")
+
+
+def _native_key(cfg: ServiceConfig) -> dict[str, Any]:
+    """``key=`` for the native codec when ``link.key_file`` is set (protocol v2)."""
+    if not cfg.link.key_file:
+        return {}
+    from seacue.wire import load_key
+
+    return {"key": load_key(cfg.link.key_file, "link.key_file")}
+
+
+#: The expected lag of a rig and its feedback [s] for the following-error check: a servo time
+#: constant of a few tens of ms plus one feedback period (the mock rig: 0.02 s + 0.02 s).
+RIG_LAG_S = 0.05
+
+#: A washout pose beyond these is not a cue but a broken filter state [m, rad]: it is
+#: discarded and the washout reset through the stale-source fade.
+WASHOUT_POSE_MAX = (2.0, 2.0, 2.0, 1.0, 1.0, 1.0)
+
+
+def _counts(counts: Any) -> str:
+    """``"a 3, b 1"`` for a reason -> count mapping (largest first)."""
+    items = sorted(dict(counts).items(), key=lambda kv: -kv[1])
+    return ", ".join(f"{k} {v}" for k, v in items)
+
+
+def _plausible_pose(pose: FloatArray) -> bool:
+    """True if ``pose`` is finite and within :data:`WASHOUT_POSE_MAX`."""
+    if pose.shape != (6,):
+        return False
+    for v, m in zip(pose.tolist(), WASHOUT_POSE_MAX, strict=True):
+        if not -m <= v <= m:  # NaN fails too
+            return False
+    return True
 
 
 @dataclass
@@ -135,6 +172,8 @@ class RunStats:
     max_stroke_use: float = 0.0
     feedback_missing_ticks: int = 0
     link_gaps: int = 0
+    washout_resets: int = 0
+    errors: int = 0
 
 
 class ServiceRunner:
@@ -153,6 +192,10 @@ class ServiceRunner:
     keys : callable, optional
         Polled for operator keys (``p`` pause/resume, ``e`` engage, ``r`` reset a fault,
         ``q`` stop); returns a character or None.
+    cue : callable, optional
+        ``cue(t) -> pose (6,)`` [m, rad] replaces the source and the washout (``seacue rig
+        jog``): the pose at ``t`` seconds after the soft start began, through the same cue
+        gain, limits, gate and rig session.
     """
 
     def __init__(
@@ -162,6 +205,7 @@ class ServiceRunner:
         transport: RigTransport | None = None,
         status: Callable[[str], None] | None = None,
         keys: Callable[[], str | None] | None = None,
+        cue: Callable[[float], FloatArray] | None = None,
     ) -> None:
         self.cfg = cfg
         self.dt = cfg.dt
@@ -169,18 +213,48 @@ class ServiceRunner:
         self.geometry: StewartGeometry = g
         washout = ClassicalWashout(cfg.washout, self.dt)
         self.washout: ClassicalWashout | CompiledWashout = compiled_washout(washout) or washout
-        margin = cfg.limits.stroke_margin_m
-        self.workspace = Workspace(g, margin=margin)
-        self.rate_limiter = ActuatorRateLimiter(g, self.dt, margin=margin)
-        self._fast = compiled_limit(
-            g, self.rate_limiter, g.stroke[0] + margin, g.stroke[1] - margin
-        )
         self.codec = make_codec(cfg)
+        # The band every length is kept in: the stroke less the margin, narrowed to what the
+        # codec can carry (a template value range); a Moog DOF envelope is a pose box.
+        margin = cfg.limits.stroke_margin_m
+        lo, hi = g.stroke[0] + margin, g.stroke[1] - margin
+        carried = getattr(self.codec, "length_band", None)
+        if carried is not None:
+            lo, hi = max(lo, carried[0] + margin), min(hi, carried[1] - margin)
+        home = g.home_lengths
+        if not (lo < float(home.min()) and float(home.max()) < hi):
+            raise ConfigError(
+                f"the {cfg.link.protocol} codec carries lengths in [{lo:.4f}, {hi:.4f}] m "
+                f"(after limits.stroke_margin_m): the neutral lengths {home.round(4).tolist()} "
+                "do not fit (check the template value_range and the [rig] stroke)"
+            )
+        self._band_geometry = dataclasses.replace(g, stroke=(lo, hi))
+        box = getattr(self.codec, "pose_box", None)
+        if box is not None:
+            # 1 % inside the envelope: the rate limiter and float32 never carry a pose out.
+            width = box[:, 1] - box[:, 0]
+            box = np.column_stack([box[:, 0] + 0.01 * width, box[:, 1] - 0.01 * width])
+        self._box: FloatArray | None = box
+        self.workspace = Workspace(self._band_geometry)
+        self.rate_limiter = ActuatorRateLimiter(self._band_geometry, self.dt)
+        self._fast = compiled_limit(g, self.rate_limiter, lo, hi)
         self._pose_codec = cfg.link.protocol == "moog" and cfg.moog.mode == "dof"
         if self._pose_codec:
             from seacue.platform.fkfast import compiled_fk
 
             compiled_fk(g)  # load the compiled FK now, not inside the real-time loop
+        self.gate = MotionGate(
+            g,
+            self.dt,
+            band=(lo, hi),
+            resolution=float(getattr(self.codec, "resolution", 0.0)),
+            dof_rate_max=getattr(self.codec, "dof_rate_max", None),
+        )
+        following = None
+        if self.codec.has_feedback:
+            following = FollowingMonitor(
+                cfg.link.following_error_m, cfg.link.following_error_s, RIG_LAG_S, self.dt
+            )
         self.session = RigSession(
             self.codec,
             g,
@@ -188,7 +262,14 @@ class ServiceRunner:
             engage_timeout_s=cfg.engage.engage_timeout_s,
             engage_time_s=2.0,
             feedback_timeout_s=cfg.link.feedback_timeout_s,
+            gate=self.gate,
+            following=following,
         )
+        self._cue_fn = cue
+        if cue is not None and source is None:
+            from seacue.service.jog import JogSource
+
+            source = JogSource()
         self.source = source if source is not None else make_source(cfg.source, self.dt)
         if transport is None:
             link = open_transport(cfg.link.url)
@@ -199,9 +280,10 @@ class ServiceRunner:
         cap = round(3600.0 * cfg.rate_hz)
         self.telemetry = TelemetryRecorder(cap) if cfg.telemetry.file else None
         self.stats = RunStats()
-        self._lo = g.stroke[0] + margin
-        self._hi = g.stroke[1] - margin
-        self._home = g.home_lengths
+        capacity = round(max(cfg.duration_s, 60.0) * cfg.rate_hz) + 1
+        self.scheduler = FixedRateScheduler(cfg.rate_hz, min(capacity, 10_000_000))
+        self._lo, self._hi = lo, hi
+        self._home = home
         self._up = self._hi - self._home
         self._down = self._home - self._lo
         self._neutral = Setpoint.neutral(g)
@@ -213,15 +295,23 @@ class ServiceRunner:
         self._paused = False
         self._fresh_engage = True
         self._washout_clean = True
+        self._washout_bad_until = -math.inf
+        self._last_cue = np.zeros(6)
+        self._cue_t0: float | None = None
         self._stop_reason: str | None = None
         self._stop_t = 0.0
         self._park_sent = False
         self._signals: dict[int, Any] = {}
         self._statuses: list[RigStatus] = []
         self._last_status: RigStatus | None = None
+        self._last_status_t = -math.inf
+        self._now = 0.0
         self.sent = 0
         self._use = 0.0
         self._fb_seq: int | None = None
+        self._failure: str | None = None
+        self._phases: list[str] = []
+        self._warned_stale_reason: set[str] = set()
         self.exit_code = ExitCode.OK
 
     # -- operator -----------------------------------------------------------------------------
@@ -261,6 +351,7 @@ class ServiceRunner:
             self._statuses.extend(self.codec.decode(data))
         if self._statuses:
             self._last_status = self._statuses[-1]
+            self._last_status_t = now
         elif self.codec.has_feedback and self.sent:
             self.stats.feedback_missing_ticks += 1
         for st in self._statuses:
@@ -275,14 +366,25 @@ class ServiceRunner:
             self._sample = sample
             self._sample_t = now
 
-    def _cue(self, now: float) -> FloatArray:
+    def _source_age(self, now: float, mono: float) -> float:
+        """Seconds since the newest accepted input sample (the source's own clock where it
+        has one: an external simulator's samples are resampled, so a sample every tick does
+        not mean new input)."""
+        age = getattr(self.source, "age", None)
+        if age is not None:
+            return float(age(mono))
+        return now - self._sample_t
+
+    def _cue(self, now: float, mono: float) -> FloatArray:
         """The cue pose (washout times the cue gain) before limits."""
         cfg = self.cfg
-        age = now - self._sample_t
-        stale = self._sample is None or age > cfg.source.stale_s or self.source.finished
+        age = self._source_age(now, mono)
+        broken = now < self._washout_bad_until
+        stale = self._sample is None or age > cfg.source.stale_s or self.source.finished or broken
         if stale and not self._stale:
             self.stats.stale_events += 1
-            log.warning("source stale (no sample for %.3f s): fading to neutral", age)
+            if self._stop_reason is None and not self.source.finished and not broken:
+                log.warning("source stale (no sample for %.3f s): fading to neutral", age)
         elif self._stale and not stale and self.stats.ticks > 0:
             log.info("source back: blending the cue in again")
         self._stale = stale
@@ -296,14 +398,40 @@ class ServiceRunner:
         if self._fade.ramp >= 1.0:
             self._fresh_engage = False
         gain = self._fade.gain
+        if self._failure is not None or broken:
+            # After an internal error or a broken washout state: no washout step, the last
+            # good cue faded to neutral.
+            return gain * self._last_cue
         if gain <= 0.0 or self._sample is None:
             if not self._washout_clean:
                 self.washout.reset()
                 self._washout_clean = True
+            self._cue_t0 = None
             return np.zeros(6)
-        f, w, e = self._sample
         self._washout_clean = False
-        return gain * self.washout.step(f, w, e)
+        if self._cue_fn is not None:
+            if self._cue_t0 is None:
+                self._cue_t0 = now
+            pose = np.asarray(self._cue_fn(now - self._cue_t0), dtype=np.float64)
+        else:
+            f, w, e = self._sample
+            pose = self.washout.step(f, w, e)
+        if not _plausible_pose(pose):
+            # A filter state gone non-finite or absurd: discard it, reset the washout and fade
+            # through the stale-source path (the cue comes back from rest).
+            self.stats.washout_resets += 1
+            log.warning(
+                "washout output %s is not a cue: resetting the washout and fading to neutral "
+                "(%d time(s))",
+                np.round(pose, 4).tolist(),
+                self.stats.washout_resets,
+            )
+            self.washout.reset()
+            self._washout_clean = True
+            self._washout_bad_until = now + cfg.source.fade_s + cfg.source.stale_s
+            return gain * self._last_cue
+        self._last_cue = pose
+        return gain * pose
 
     def _limit(self, pose: FloatArray) -> Setpoint:
         """Workspace limiter, IK, rate limiter, and the final gate.
@@ -315,6 +443,12 @@ class ServiceRunner:
         """
         lim = self.cfg.limits
         fast = self._fast
+        box = self._box
+        if box is not None and math.isfinite(float(pose.sum())):
+            boxed = np.clip(pose, box[:, 0], box[:, 1])
+            if not np.array_equal(boxed, pose):
+                self.stats.limited_ticks += 1
+                pose = boxed
         if (
             fast is not None
             and lim.rate_limiter
@@ -380,18 +514,47 @@ class ServiceRunner:
             self.transport.send(data)
             self.sent += 1
 
+    def _resync(self) -> Setpoint:
+        """The session sent something other than the live setpoint (a codec refusal, the
+        gate): the limiter chain restarts from what was actually sent."""
+        gate = self.gate
+        rl = self.rate_limiter
+        rl.lengths = np.clip(gate.lengths, self._lo, self._hi)
+        rl.velocity = gate.velocity.copy()
+        self._last_safe = self.session.sent
+        return self.session.sent
+
+    @property
+    def phase(self) -> str:
+        """The service's phase: the rig session's, with ``soft_start`` (the cue blending in
+        after the rig engaged) and ``park_fade`` (the cue fading out before PARK) told
+        apart from ``running``."""
+        ph = self.session.phase
+        if ph is Phase.RUNNING:
+            if self._stop_reason is not None and not self._park_sent:
+                return Phase.PARK_FADE.value
+            if self._fresh_engage:
+                return Phase.SOFT_START.value
+        return ph.value
+
     def tick(self, now: float, mono: float) -> Setpoint:
         """One tick at ``now`` [s since start] (``mono``: the monotonic clock [s])."""
+        self._now = now
         self._read_inputs(now, mono)
-        pose = self._cue(now)
+        pose = self._cue(now, mono)
         sp = self._limit(pose)
         self._send(self.session.tick(now, sp, self._statuses))
+        if self.session.resync:
+            sp = self._resync()
+        phase = self.phase
+        if not self._phases or self._phases[-1] != phase:
+            self._phases.append(phase)
         self.stats.ticks += 1
         l_min, l_max = float(sp.lengths.min()), float(sp.lengths.max())
         self.stats.min_length = min(self.stats.min_length, l_min)
         self.stats.max_length = max(self.stats.max_length, l_max)
         use = self._use  # from the compiled step, or:
-        if use < 0.0:
+        if use < 0.0 or self.session.resync:
             use = float(
                 np.max(
                     np.maximum(
@@ -403,6 +566,34 @@ class ServiceRunner:
         self.stats.max_stroke_use = max(self.stats.max_stroke_use, use)
         self._use = use
         return sp
+
+    def _on_error(self, exc: BaseException, now: float) -> None:
+        """An exception in a tick: fade to neutral from the last safe setpoint, park, and
+        end with :attr:`ExitCode.FAULT` (the summary says what happened)."""
+        self.stats.errors += 1
+        if self._failure is None:
+            self._failure = f"{type(exc).__name__}: {exc}"
+            log.error(
+                "internal error in the tick at %.3f s (%s): fading to neutral from the last "
+                "safe setpoint and parking",
+                now,
+                self._failure,
+                exc_info=exc,
+            )
+            self.exit_code = ExitCode.FAULT
+            self.request_stop(f"internal error: {self._failure}")
+        elif self.stats.errors in (2, 10, 100):
+            log.error("internal error again (%d so far): %s", self.stats.errors, exc)
+
+    def _failsafe_park(self) -> bool:
+        """Ticks keep failing: send PARK straight from the codec. False if even that fails."""
+        try:
+            self._send(self.codec.park(self._last_safe))
+            self._read_inputs(self._now, self._now)
+        except Exception as exc:  # the last resort: report, the rig's own watchdog parks it
+            log.error("cannot even send PARK (%s): the rig's own watchdog must park it", exc)
+            return False
+        return True
 
     # -- the run ------------------------------------------------------------------------------
 
@@ -441,12 +632,17 @@ class ServiceRunner:
         return got
 
     def run(self) -> dict[str, Any]:
-        """Run until stopped and parked; returns the summary (see :meth:`summary`)."""
+        """Run until stopped and parked; returns the summary (see :meth:`summary`).
+
+        Nothing ends the loop without a park: an exception in a tick is logged, the cue
+        fades to neutral from the last safe setpoint through the limits, and PARK follows
+        (:meth:`_on_error`); if ticks keep failing, PARK is sent straight from the codec.
+        After a fault with a silent rig, the run ends once the rig has been silent for three
+        feedback timeouts after PARK went out (``rig_final_state`` is then ``UNKNOWN``).
+        """
         cfg = self.cfg
         self._sched_info = self._realtime()
-        capacity = round(max(cfg.duration_s, 60.0) * cfg.rate_hz) + 1
-        sched = FixedRateScheduler(cfg.rate_hz, min(capacity, 10_000_000))
-        self.scheduler = sched
+        sched = self.scheduler
         self._install_signals()
         if cfg.engage.auto_engage:
             self.session.request_engage()
@@ -454,7 +650,9 @@ class ServiceRunner:
         self.source.start(t0)
         next_status = cfg.status_interval_s
         park_deadline = math.inf
-        fault_seen = False
+        fault_t: float | None = None
+        silent_s = 3.0 * cfg.link.feedback_timeout_s
+        failing = 0
         try:
             while True:
                 now = sched.wait()
@@ -478,26 +676,55 @@ class ServiceRunner:
                     )
                     self.exit_code = ExitCode.FAULT
                     self.request_stop("no answer from the rig")
-                if phase is Phase.FAULT and not fault_seen:
-                    fault_seen = True
+                if phase is Phase.FAULT and fault_t is None:
+                    fault_t = now
                     self.exit_code = ExitCode.FAULT
                     log.error("rig session fault: %s", self.session.error)
                     if self.keys is None:
                         self.request_stop(f"fault: {self.session.error}")
+                elif phase is not Phase.FAULT:
+                    fault_t = None
                 if self._stop_reason is not None and not self._park_sent:
                     idle = phase not in (Phase.RUNNING,) or self._fade.gain <= 0.0
                     if idle:
                         self.session.request_park()
                         self._park_sent = True
                         park_deadline = now + cfg.engage.park_timeout_s
-                sp = self.tick(now, mono)
+                try:
+                    if failing >= 3:
+                        if not self._failsafe_park():
+                            break
+                        sp = self._last_safe
+                    else:
+                        sp = self.tick(now, mono)
+                        failing = 0
+                except Exception as exc:  # nothing may end the loop without a park
+                    failing += 1
+                    self._on_error(exc, now)
+                    sp = self._last_safe
+                    if not self._park_sent:
+                        self._park_sent = True
+                        park_deadline = now + cfg.engage.park_timeout_s
+                        if failing >= 3:
+                            self.session.request_park()
                 if self.telemetry is not None:
                     self._record(now, sp)
                 sched.done()
                 if self.status_cb is not None and cfg.status_interval_s > 0 and now >= next_status:
                     self.status_cb(self.status_line(now))
                     next_status = now + cfg.status_interval_s
-                if self._park_sent:
+                if fault_t is not None and self.codec.has_feedback and self._stop_reason:
+                    quiet = now - max(self._last_status_t, fault_t)
+                    if not self._parked() and quiet > silent_s:
+                        log.error(
+                            "the rig has been silent for %.2f s since the fault; PARK was sent. "
+                            "Its last state was %s, %.2f s ago: check the rig itself",
+                            quiet,
+                            self._last_seen_state(),
+                            now - self._last_status_t,
+                        )
+                        break
+                if self._park_sent or failing >= 3:
                     if self._parked():
                         break
                     if now > park_deadline:
@@ -510,16 +737,46 @@ class ServiceRunner:
         finally:
             self._restore_signals()
             self.source.close()
+        if self.exit_code == ExitCode.OK and self._all_input_rejected():
+            log.error(
+                "no input sample was accepted (%d rejected: %s): nothing was cued",
+                sum(self._input_rejected().values()),
+                _counts(self._input_rejected()),
+            )
+            self.exit_code = ExitCode.NO_INPUT
         return self.summary()
+
+    def _input_rejected(self) -> dict[str, int]:
+        """Input rejections by reason: the source's, and washout states discarded."""
+        out = dict(getattr(self.source, "rejected", None) or {})
+        if not out:
+            out = dict(self.source.stats().get("rejected", {}))
+        if self.stats.washout_resets:
+            out["washout_state"] = self.stats.washout_resets
+        return out
+
+    def _all_input_rejected(self) -> bool:
+        accepted = getattr(self.source, "accepted", None)
+        if accepted is None:
+            accepted = self.source.stats().get("accepted", 1)
+        rejected = getattr(self.source, "rejected", None) or self.source.stats().get("rejected")
+        return accepted == 0 and bool(rejected) and sum(rejected.values()) > 0
+
+    def _last_seen_state(self) -> str:
+        st = self._last_status
+        return "NONE" if st is None else st.state.name
 
     def _parked(self) -> bool:
         ph = self.session.phase
         if ph in (Phase.PARKED, Phase.READY, Phase.CONNECTING):
             return True  # parked, or never engaged
-        if ph is Phase.FAULT:
-            st = self._last_status
+        st = self._last_status
+        fresh = (
+            st is not None and self._last_status_t >= self._now - self.cfg.link.feedback_timeout_s
+        )
+        if ph is Phase.FAULT or self._failure is not None:
             return (not self.codec.has_feedback) or (
-                st is not None and st.state is StatusState.PARKED
+                fresh and st is not None and st.state is StatusState.PARKED
             )
         return False
 
@@ -541,25 +798,52 @@ class ServiceRunner:
         )
 
     def status_line(self, now: float) -> str:
-        """One line a person can watch: rate, jitter, source age, rig state, stroke use."""
+        """One line a person can watch: rate, jitter, input state, phase, rig state, stroke
+        use, and what was rejected, refused or stopped by the gate."""
         sched = self.scheduler
         n = min(sched.ticks, sched._jitter.size)
         window = sched._jitter[max(0, n - int(self.cfg.rate_hz)) : n] * 1e3
         jit = float(np.percentile(window, 99)) if window.size else 0.0
         st = self._last_status
-        age = now - self._sample_t
+        mono = sched._t0 + now
+        health = getattr(self.source, "health", None)
+        state = health(mono) if health is not None else None
+        age = self._source_age(now, mono)
+        if self._sample is None and state in (None, "ok"):
+            state = "no data yet"
+        if state is None:
+            state = "ok" if age <= self.cfg.source.stale_s else "silent"
+        text = f"input {self.source.name} {state}"
+        if math.isfinite(age):
+            text += f", age {age:.2f} s"
+        rejected = self._input_rejected()
+        if rejected:
+            text += f", rejected {_counts(rejected)}"
+        extra = ""
+        for label, counts in (
+            ("refused", self.session.codec_refusals),
+            ("gate", self.session.gate_interventions),
+            ("held", self.stats.held_unsafe),
+        ):
+            if counts:
+                extra += f" | {label} {_counts(counts)}"
+        if self.session.rig_faults:
+            extra += f" | rig faults {_counts(self.session.rig_faults)}"
         return (
             f"t {now:7.1f} s | {self.cfg.rate_hz:g} Hz, jitter p99 {jit:.2f} ms, "
-            f"misses {sched.deadline_misses} | source {self.source.name} age "
-            f"{age if math.isfinite(age) else float('nan'):.2f} s | cue {self._fade.gain:.2f} "
-            f"| {self.session.phase.value}, rig {st.state_name if st else '-'} | stroke "
-            f"{100 * self._use:.0f} % | held {sum(self.stats.held_unsafe.values())}"
+            f"misses {sched.deadline_misses} | {text} | cue {self._fade.gain:.2f} "
+            f"| {self.phase}, rig {st.state_name if st else '-'} | stroke "
+            f"{100 * self._use:.0f} %{extra}"
         )
 
     def summary(self) -> dict[str, Any]:
         """What the run did, for ``--json``."""
         t = self.scheduler.stats()
         st = self._last_status
+        age = self._now - self._last_status_t if st is not None else None
+        # The last state is the final one only if the rig spoke in the last feedback timeout.
+        fresh = age is not None and age <= max(self.cfg.link.feedback_timeout_s, 2 * self.dt)
+        following = self.session.following
         return {
             "duration_s": round(self.stats.ticks * self.dt, 6),
             "rate_hz": self.cfg.rate_hz,
@@ -570,22 +854,32 @@ class ServiceRunner:
             "feedback_rejected": dict(self.codec.rejected),
             "feedback_missing_ticks": self.stats.feedback_missing_ticks,
             "link_gaps": self.stats.link_gaps,
-            "rig_final_state": "UNKNOWN" if st is None else st.state.name,
-            "rig_final_state_name": None if st is None else st.state_name,
+            "rig_final_state": st.state.name if (st is not None and fresh) else "UNKNOWN",
+            "rig_final_state_name": st.state_name if (st is not None and fresh) else None,
+            "rig_last_seen_state": None if st is None else st.state.name,
+            "rig_last_seen_age_s": None if age is None else round(age, 6),
+            "rig_faults": dict(self.session.rig_faults),
             "session_phase": self.session.phase.value,
             "session_error": self.session.error,
-            "phases": [p.value for _, p in self.session.transitions],
+            "phases": list(self._phases),
             "stop_reason": self._stop_reason,
+            "error": self._failure,
             "exit_code": self.exit_code,
             "min_length_m": self.stats.min_length,
             "max_length_m": self.stats.max_length,
             "stroke_m": list(self.geometry.stroke),
+            "band_m": [self._lo, self._hi],
             "max_stroke_use": self.stats.max_stroke_use,
             "held_unsafe": sum(self.stats.held_unsafe.values()),
             "held_unsafe_by_reason": dict(self.stats.held_unsafe),
+            "gate_interventions": dict(self.session.gate_interventions),
+            "codec_refusals": dict(self.session.codec_refusals),
+            "input_rejected": self._input_rejected(),
+            "following_error_max_m": None if following is None else following.largest_m,
             "pose_limited_ticks": self.stats.limited_ticks,
             "rate_limited_ticks": self.stats.rate_limited_ticks,
             "source_stale_events": self.stats.stale_events,
+            "washout_resets": self.stats.washout_resets,
             "source": self.source.stats(),
             "timing": t.as_dict(),
             "scheduling": getattr(self, "_sched_info", {}),
