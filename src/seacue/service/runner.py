@@ -217,10 +217,11 @@ class ServiceRunner:
         # The band every length is kept in: the stroke less the margin, narrowed to what the
         # codec can carry (a template value range); a Moog DOF envelope is a pose box.
         margin = cfg.limits.stroke_margin_m
-        lo, hi = g.stroke[0] + margin, g.stroke[1] - margin
+        wire_lo, wire_hi = g.stroke
         carried = getattr(self.codec, "length_band", None)
         if carried is not None:
-            lo, hi = max(lo, carried[0] + margin), min(hi, carried[1] - margin)
+            wire_lo, wire_hi = max(wire_lo, carried[0]), min(wire_hi, carried[1])
+        lo, hi = wire_lo + margin, wire_hi - margin
         home = g.home_lengths
         if not (lo < float(home.min()) and float(home.max()) < hi):
             raise ConfigError(
@@ -243,10 +244,12 @@ class ServiceRunner:
             from seacue.platform.fkfast import compiled_fk
 
             compiled_fk(g)  # load the compiled FK now, not inside the real-time loop
+        # The gate checks the values as the rig reads them against the stroke and what the
+        # codec carries (the margin is the limiter's; quantisation may use part of it).
         self.gate = MotionGate(
             g,
             self.dt,
-            band=(lo, hi),
+            band=(wire_lo, wire_hi),
             resolution=float(getattr(self.codec, "resolution", 0.0)),
             dof_rate_max=getattr(self.codec, "dof_rate_max", None),
         )
@@ -702,11 +705,10 @@ class ServiceRunner:
                     failing += 1
                     self._on_error(exc, now)
                     sp = self._last_safe
-                    if not self._park_sent:
+                    if failing >= 3 and not self._park_sent:
+                        # The ticks themselves fail: PARK straight from the codec from now on.
                         self._park_sent = True
                         park_deadline = now + cfg.engage.park_timeout_s
-                        if failing >= 3:
-                            self.session.request_park()
                 if self.telemetry is not None:
                     self._record(now, sp)
                 sched.done()
