@@ -62,16 +62,19 @@ def test_pseudo_terminal_pair_both_ways():
 
 
 def test_udp_url_and_datagrams():
-    with UdpTransport(("127.0.0.1", 9)) as peer:
-        port = peer.local_address[1]
+    rig = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    rig.bind(("127.0.0.1", 0))
+    rig.settimeout(2.0)
+    try:
+        port = rig.getsockname()[1]
         with open_transport(f"udp://127.0.0.1:{port}") as link:
             link.send(b"abc")
-            deadline = time.monotonic() + 2.0
-            got = []
-            while not got and time.monotonic() < deadline:
-                got = peer.receive()
-                time.sleep(0.005)
-            assert got == [b"abc"]
+            data, addr = rig.recvfrom(2048)
+            assert data == b"abc" and addr == link.local_address
+            rig.sendto(b"status", addr)  # the rig answers from the port it listens on
+            assert _receive_n(link, 1) == [b"status"] and link.foreign == 0
+    finally:
+        rig.close()
 
 
 @pytest.mark.parametrize(
@@ -80,7 +83,9 @@ def test_udp_url_and_datagrams():
         ("tcp://1.2.3.4:5", "unsupported transport URL"),
         ("udp://127.0.0.1", r"bad address in 'udp://127.0.0.1': expected HOST:PORT"),
         ("udp://127.0.0.1:70000", "PORT in 0..65535"),
-        ("udp://127.0.0.1:1?bnd=1", r"unknown option\(s\) bnd .*; valid: bind"),
+        ("udp://127.0.0.1:1?bnd=1", r"unknown option\(s\) bnd .*; valid: bind, reply_port"),
+        ("udp://127.0.0.1:1?reply_port=x", r"bad reply_port 'x' .*: expected 1..65535 or any"),
+        ("udp://127.0.0.1:1?reply_port=0", r"bad reply_port '0'"),
         ("serial://", "no serial device"),
         ("serial:///dev/ttyUSB0?baud=fast", "bad baud rate 'fast'"),
         ("serial:///dev/ttyUSB0?parity=N", r"unknown option\(s\) parity"),
@@ -208,31 +213,78 @@ def test_full_serial_output_buffer_drops_messages_instead_of_spinning():
         os.close(slave)
 
 
-def test_udp_accepts_datagrams_only_from_the_rig_host():
-    # Everything in 127.0.0.0/8 is loopback: 127.0.0.2 stands for another machine.
-    with UdpTransport(("127.0.0.1", 9)) as link:
-        addr = link.local_address
-        rig = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        rig.bind(("127.0.0.1", 0))
-        other = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        other.bind(("127.0.0.2", 0))
-        try:
+def _udp(host="127.0.0.1"):
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind((host, 0))
+    return s
+
+
+def test_udp_accepts_datagrams_only_from_the_rig_address_and_port():
+    # Everything in 127.0.0.0/8 is loopback: 127.0.0.2 stands for another machine, and a
+    # second socket on 127.0.0.1 for another program on the rig's machine (a spoofer).
+    rig, spoofer, other = _udp(), _udp(), _udp("127.0.0.2")
+    try:
+        with UdpTransport(rig.getsockname()) as link:
+            addr = link.local_address
             other.sendto(b"forged status", addr)
-            rig.sendto(b"status", addr)  # from another port of the rig's host: accepted
+            spoofer.sendto(b"spoofed status", addr)  # the rig's address, another port
+            rig.sendto(b"status", addr)
             got = _receive_n(link, 1)
-            assert got == [b"status"] and link.foreign == 1 and link.received == 1
-        finally:
-            rig.close()
-            other.close()
-    with UdpTransport(("localhost", 9), only_from_remote_host=False) as link:
-        assert link.remote_ip == "127.0.0.1"
-        other = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        other.bind(("127.0.0.2", 0))
-        try:
+            assert got == [b"status"] and link.foreign == 2 and link.received == 1
+    finally:
+        for s in (rig, spoofer, other):
+            s.close()
+
+
+def test_udp_reply_port_escapes(caplog):
+    rig, replies, spoofer, other = _udp(), _udp(), _udp(), _udp("127.0.0.2")
+    try:
+        # A rig that answers from one other fixed port: only that port is heard.
+        with UdpTransport(rig.getsockname(), reply_port=replies.getsockname()[1]) as link:
+            addr = link.local_address
+            rig.sendto(b"from the listening port", addr)
+            replies.sendto(b"status", addr)
+            assert _receive_n(link, 1) == [b"status"] and link.foreign == 1
+        # Any port of the rig's host, if asked for, with a warning.
+        with caplog.at_level("WARNING", logger="seacue.platform.transport"):
+            link = UdpTransport(rig.getsockname(), reply_port="any")
+        assert "from any port" in caplog.text
+        with link:
+            addr = link.local_address
+            other.sendto(b"forged status", addr)
+            spoofer.sendto(b"status", addr)
+            assert _receive_n(link, 1) == [b"status"] and link.foreign == 1
+        # No filter at all (a rig that answers from another address), with a warning.
+        with caplog.at_level("WARNING", logger="seacue.platform.transport"):
+            link = UdpTransport(("localhost", 9), only_from_remote_host=False)
+        assert "from any address" in caplog.text
+        with link:
+            assert link.remote_ip == "127.0.0.1"
             other.sendto(b"anyone", link.local_address)
             assert _receive_n(link, 1) == [b"anyone"] and link.foreign == 0
-        finally:
-            other.close()
+    finally:
+        for s in (rig, replies, spoofer, other):
+            s.close()
+
+
+def test_udp_url_reply_port():
+    assert parse_url("udp://10.0.0.5:991?reply_port=992") == {
+        "kind": "udp",
+        "remote": ("10.0.0.5", 991),
+        "bind": None,
+        "reply_port": 992,
+    }
+    assert parse_url("udp://10.0.0.5:991")["reply_port"] is None
+    assert parse_url("udp://10.0.0.5:991?reply_port=any")["reply_port"] == "any"
+    rig = _udp()
+    try:
+        port = rig.getsockname()[1]
+        with open_transport(f"udp://127.0.0.1:{port}?reply_port={port + 1}") as link:
+            assert link.reply_port == port + 1
+        with open_transport(f"udp://127.0.0.1:{port}") as link:
+            assert link.reply_port == port
+    finally:
+        rig.close()
 
 
 def test_udp_rig_host_that_does_not_resolve_is_a_clear_error(monkeypatch):

@@ -6,7 +6,9 @@ call is non-blocking so the real-time loop owns timing.
 - :class:`UdpTransport`: one datagram per message.
 - :class:`SerialTransport` (pyserial): a byte stream; ``receive`` returns the bytes that have
   arrived as one chunk, and stream-aware decoders find the frames in it.
-- :func:`open_transport` builds either from a URL: ``udp://HOST:PORT[?bind=HOST:PORT]``,
+- :func:`open_transport` builds either from a URL:
+  ``udp://HOST:PORT[?bind=HOST:PORT][&reply_port=N|any]`` (``reply_port``: see
+  :class:`UdpTransport`),
   ``serial:///dev/ttyUSB0?baud=115200`` (``serial://COM3?baud=...`` on Windows), or a pyserial
   ``loop://`` URL for tests.
 """
@@ -44,6 +46,11 @@ class RigTransport(Protocol):
 class UdpTransport:
     """Datagrams to one remote address, from a bound local socket.
 
+    Only the rig may feed the session a status: by default a datagram is accepted only from
+    the rig's exact address and port (the one commands go to); any other is dropped and
+    counted in ``foreign`` (the first one logged as a warning), so that neither another
+    machine nor another program on the rig's machine can pose as the rig.
+
     Parameters
     ----------
     remote : (str, int)
@@ -53,21 +60,26 @@ class UdpTransport:
     max_size : int
         Largest datagram read [bytes]; larger ones are truncated by the OS and then rejected
         by the codec's size check.
+    reply_port : int or "any", optional
+        For a rig that answers from another port than it listens on: the one port its
+        answers come from (an integer in 1..65535), or ``"any"`` to accept every port of the
+        rig's address (logged as a warning: any program on the rig's machine can then pose
+        as the rig). Default: the port in ``remote``.
     only_from_remote_host : bool
-        Accept datagrams only from the rig's host (its IP address, any port: an MBC may
-        answer from another port than it listens on); others are dropped and counted in
-        ``foreign``, so another machine on the network cannot feed the session a status.
-        On by default; turn it off only for a rig that answers from another address.
+        False turns the filter off altogether (logged as a warning), for a rig that answers
+        from another address; nothing then stops a forged status from any machine.
 
     Attributes
     ----------
     sent, received, send_errors, foreign : int
         Counters.
+    reply_port : int or "any" or None
+        The port datagrams are accepted from (None: no filter at all).
 
     Raises
     ------
     ConfigError
-        If the rig's host name does not resolve.
+        If the rig's host name does not resolve or ``reply_port`` is not a port.
     """
 
     def __init__(
@@ -76,6 +88,7 @@ class UdpTransport:
         bind: tuple[str, int] = ("127.0.0.1", 0),
         max_size: int = 2048,
         only_from_remote_host: bool = True,
+        reply_port: int | str | None = None,
     ) -> None:
         self.remote = (remote[0], int(remote[1]))
         self.max_size = int(max_size)
@@ -84,6 +97,28 @@ class UdpTransport:
             self.remote_ip = socket.gethostbyname(self.remote[0])
         except OSError as exc:
             raise ConfigError(f"cannot resolve the rig's host {self.remote[0]!r}: {exc}") from None
+        self.reply_port: int | str | None
+        if not self.only_from_remote_host:
+            self.reply_port = None
+            log.warning(
+                "UDP link to %s:%d accepts datagrams from any address: any machine on the "
+                "network can pose as the rig",
+                *self.remote,
+            )
+        elif reply_port is None:
+            self.reply_port = self.remote[1]
+        elif reply_port == "any":
+            self.reply_port = "any"
+            log.warning(
+                "UDP link to %s:%d accepts datagrams from any port of %s: any program on the "
+                "rig's machine can pose as the rig",
+                *self.remote,
+                self.remote_ip,
+            )
+        elif isinstance(reply_port, int) and 1 <= reply_port <= 65535:
+            self.reply_port = reply_port
+        else:
+            raise ConfigError(f"reply_port must be a port in 1..65535 or 'any', got {reply_port!r}")
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.bind(bind)
         self.sock.setblocking(False)
@@ -91,6 +126,12 @@ class UdpTransport:
         self.received = 0
         self.send_errors = 0
         self.foreign = 0
+
+    def _from_rig(self, addr: tuple[str, int]) -> bool:
+        rp = self.reply_port
+        if rp is None:
+            return True
+        return addr[0] == self.remote_ip and (rp == "any" or addr[1] == rp)
 
     @property
     def local_address(self) -> tuple[str, int]:
@@ -108,7 +149,7 @@ class UdpTransport:
             log.warning("UDP send to %s:%d failed: %s", *self.remote, exc)
 
     def receive(self, max_messages: int = 64) -> list[bytes]:
-        """Datagrams waiting now (from the rig's host only, unless that check is off)."""
+        """Datagrams waiting now (from the rig's address and reply port only)."""
         out: list[bytes] = []
         for _ in range(max_messages):
             try:
@@ -118,10 +159,16 @@ class UdpTransport:
             except ConnectionRefusedError:
                 # An ICMP port-unreachable from an earlier send: the rig is not there (yet).
                 continue
-            if self.only_from_remote_host and addr[0] != self.remote_ip:
+            if not self._from_rig(addr):
                 self.foreign += 1
                 level = logging.WARNING if self.foreign == 1 else logging.DEBUG
-                log.log(level, "dropped a datagram from %s:%d (not the rig's host)", *addr[0:2])
+                log.log(
+                    level,
+                    "dropped a datagram from %s:%d (not the rig at %s:%s)",
+                    *addr[0:2],
+                    self.remote_ip,
+                    self.reply_port,
+                )
                 continue
             out.append(data)
             self.received += 1
@@ -280,7 +327,7 @@ def _host_port(text: str, url: str, what: str) -> tuple[str, int]:
 
 
 def parse_url(url: str) -> dict[str, Any]:
-    """Split a transport URL into ``{"kind": "udp", "remote", "bind"}`` or
+    """Split a transport URL into ``{"kind": "udp", "remote", "bind", "reply_port"}`` or
     ``{"kind": "serial", "port", "baudrate"}``.
 
     Raises
@@ -293,12 +340,23 @@ def parse_url(url: str) -> dict[str, Any]:
     parts = urlsplit(url)
     query = parse_qs(parts.query, keep_blank_values=True)
     if parts.scheme == "udp":
-        bad = sorted(set(query) - {"bind"})
+        bad = sorted(set(query) - {"bind", "reply_port"})
         if bad:
-            raise ConfigError(f"unknown option(s) {', '.join(bad)} in {url!r}; valid: bind")
+            raise ConfigError(
+                f"unknown option(s) {', '.join(bad)} in {url!r}; valid: bind, reply_port"
+            )
         remote = _host_port(parts.netloc, url, "address")
         bind = _host_port(query["bind"][0], url, "bind address") if "bind" in query else None
-        return {"kind": "udp", "remote": remote, "bind": bind}
+        reply_port: int | str | None = None
+        if "reply_port" in query:
+            text = query["reply_port"][0]
+            if text == "any":
+                reply_port = "any"
+            elif text.isdigit() and 1 <= int(text) <= 65535:
+                reply_port = int(text)
+            else:
+                raise ConfigError(f"bad reply_port {text!r} in {url!r}: expected 1..65535 or any")
+        return {"kind": "udp", "remote": remote, "bind": bind, "reply_port": reply_port}
     if parts.scheme == "serial":
         bad = sorted(set(query) - {"baud"})
         if bad:
@@ -324,5 +382,5 @@ def open_transport(url: str) -> UdpTransport | SerialTransport:
             "127.0.0.1" if spec["remote"][0] in ("127.0.0.1", "localhost") else "0.0.0.0",
             0,
         )
-        return UdpTransport(spec["remote"], bind)
+        return UdpTransport(spec["remote"], bind, reply_port=spec["reply_port"])
     return SerialTransport(spec["port"], spec["baudrate"])
