@@ -2,6 +2,7 @@
 codec's stroke check on the wire values and its feedback ordering (duplicates, restarts)."""
 
 import math
+from collections import Counter
 import struct
 import zlib
 
@@ -115,11 +116,12 @@ def test_codec_refuses_lengths_outside_the_stroke():
 
     g = _geometry((0.86, 1.26))
     codec = NativeCodec(g)
+    seq0 = codec.seq
     bad = Setpoint(np.zeros(6), g.home_lengths + np.array([0, 0, 0.5, 0, 0, 0]))
     for word in ("engage", "motion", "hold", "park"):
         with pytest.raises(ProtocolError, match=r"native command lengths outside the stroke"):
             getattr(codec, word)(bad)
-    assert codec.seq == 0  # nothing was numbered, nothing was sent
+    assert codec.seq == seq0 and not codec.sent_seq(seq0 + 1)  # nothing numbered or sent
     with pytest.raises(ProtocolError, match="outside the stroke"):
         NativeCodec(stroke=(0.86, 1.26)).motion(Setpoint(np.zeros(6), np.full(6, 0.85)))
     # Without a stroke (and no geometry) the codec checks finiteness only, as before.
@@ -201,3 +203,170 @@ def test_session_reset_resets_the_codec_feedback_ordering():
     s.tick(0.7, live, codec.decode(_fb(400_000, 2, RigState.PARKED)))
     s.tick(0.8, live)
     assert s.phase is Phase.READY
+
+
+# -- protocol v2: the keyed MAC ---------------------------------------------------------------
+
+KEY = bytes(range(32))
+OTHER_KEY = bytes(range(1, 33))
+
+
+def test_v2_command_layout_byte_by_byte():
+    import hashlib
+    import hmac
+
+    cmd = Command(0x01020304, 0x1122334455667788, Kind.LENGTHS, LENGTHS)
+    v1 = encode_command(cmd)
+    data = encode_command(cmd, KEY)
+    assert len(data) == 60
+    assert data[0:4] == b"SQC2"
+    assert data[4:44] == v1[4:44]  # the v1 layout up to the check
+    # The MAC: the first 16 bytes of HMAC-SHA256 over bytes 0..43 (computed here directly).
+    assert data[44:60] == hmac.new(KEY, data[:44], hashlib.sha256).digest()[:16]
+    assert decode_command(data, KEY) == cmd
+    fb = Feedback(9, 42, RigState.ENGAGED, Fault.REJECTED_PACKET, 3, LENGTHS)
+    raw = encode_feedback(fb, KEY)
+    assert len(raw) == 60 and raw[0:4] == b"SQF2" and raw[4:44] == encode_feedback(fb)[4:44]
+    assert decode_feedback(raw, KEY) == fb
+
+
+def test_v2_and_v1_refuse_each_other_and_a_wrong_key():
+    cmd = Command(5, 6, Kind.HOLD, LENGTHS)
+    v1, v2 = encode_command(cmd), encode_command(cmd, KEY)
+    with pytest.raises(ProtocolError, match="^unkeyed: a v1 frame"):
+        decode_command(v1, KEY)
+    with pytest.raises(ProtocolError, match="^keyed: a v2 frame"):
+        decode_command(v2)
+    with pytest.raises(ProtocolError, match="^mac:"):
+        decode_command(v2, OTHER_KEY)
+    with pytest.raises(ProtocolError, match="^size:"):
+        decode_command(v2[:59], KEY)
+    with pytest.raises(ProtocolError, match="^magic:"):
+        decode_command(b"SQX2" + v2[4:], KEY)
+    fb = encode_feedback(Feedback(1, 2, RigState.PARKED, Fault.NONE, 0, LENGTHS))
+    with pytest.raises(ProtocolError, match="^unkeyed:"):
+        decode_feedback(fb, KEY)
+    # A command is not a feedback message, whatever the key.
+    with pytest.raises(ProtocolError, match="^magic:"):
+        decode_feedback(v2, KEY)
+    rx = CommandReceiver(KEY)
+    assert rx.accept(v1) is None and rx.accept(v2) is not None
+    assert rx.rejected == {"unkeyed": 1}
+
+
+def test_v2_every_flipped_byte_is_refused():
+    # Each of the 60 bytes, each of its 8 bits: none of the 480 altered frames passes.
+    good = encode_command(Command(77, 123456, Kind.LENGTHS, LENGTHS), KEY)
+    reasons = Counter()
+    for i in range(60):
+        for bit in range(8):
+            bad = good[:i] + bytes([good[i] ^ (1 << bit)]) + good[i + 1 :]
+            with pytest.raises(ProtocolError) as exc:
+                decode_command(bad, KEY)
+            reasons[str(exc.value).split(":", 1)[0]] += 1
+    # Bytes 0..3 are the magic (a flip there is a wrong magic, or "SQC2" -> "SQC3" etc.);
+    # every other flip breaks the MAC.
+    assert reasons == {"magic": 32, "mac": 448}
+
+
+def test_keyed_codec_speaks_v2_only():
+    codec = NativeCodec(key=KEY)
+    assert codec.version == 2 and NativeCodec().version == 1
+    sp = Setpoint(np.zeros(6), np.array(LENGTHS))
+    data = codec.motion(sp)
+    assert len(data) == 60 and decode_command(data, KEY).seq == codec.seq
+    fb = Feedback(codec.seq, 10, RigState.ENGAGED, Fault.NONE, 0, LENGTHS)
+    assert codec.decode(encode_feedback(fb)) == []
+    assert len(codec.decode(encode_feedback(fb, KEY))) == 1
+    # A forger without the key: a v2 frame with a made-up MAC, or one sealed with another key.
+    later = Feedback(codec.seq, 20, RigState.ENGAGED, Fault.NONE, 0, LENGTHS)
+    assert codec.decode(encode_feedback(later, KEY)[:44] + bytes(16)) == []
+    assert codec.decode(encode_feedback(later, OTHER_KEY)) == []
+    assert codec.rejected == {"unkeyed": 1, "mac": 2} and codec.accepted == 1
+    unkeyed = NativeCodec()
+    assert unkeyed.decode(encode_feedback(fb, KEY)) == [] and unkeyed.rejected == {"keyed": 1}
+    with pytest.raises(ProtocolError, match="key must be bytes"):
+        NativeCodec(key="secret")
+
+
+def test_v2_stream_decoder():
+    from seacue.platform.native import NativeStreamDecoder
+
+    good = encode_command(Command(1, 2, Kind.LENGTHS, LENGTHS), KEY)
+    v1 = encode_command(Command(1, 2, Kind.LENGTHS, LENGTHS))
+    corrupt = good[:50] + bytes([good[50] ^ 1]) + good[51:]
+    dec = NativeStreamDecoder(key=KEY)
+    assert dec.feed(b"xx" + v1 + corrupt + good[:30]) == []
+    assert dec.rejected["unkeyed"] == 1 and dec.rejected["mac"] == 1
+    assert dec.feed(good[30:] + good) == [good, good]
+    assert dec.dropped == 2
+    # Without the key, v2 frames on the stream are reported as such.
+    plain = NativeStreamDecoder()
+    assert plain.feed(good + v1) == [v1] and plain.rejected["keyed"] == 1
+
+
+# -- another host commanding the rig ----------------------------------------------------------
+
+
+def test_seq_starts_at_random_and_the_sent_range_is_remembered():
+    a, b = NativeCodec(), NativeCodec()
+    # Two instances start 32 random bits apart: equal with probability 2^-32.
+    assert a.seq != b.seq
+    sp = Setpoint(np.zeros(6), np.array(LENGTHS))
+    first = decode_command(a.hold(sp)).seq
+    for _ in range(4):
+        a.motion(sp)
+    assert a.seq == (first + 4) & 0xFFFFFFFF
+    assert all(a.sent_seq(first + k) for k in range(5))
+    assert not a.sent_seq(first - 1) and not a.sent_seq(first + 5)
+    # Across the wrap.
+    a.seq = 0xFFFFFFFE
+    a._first_seq, a._n_sent = 0xFFFFFFFF, 0
+    a.hold(sp)
+    a.hold(sp)
+    assert a.sent_seq(0xFFFFFFFF) and a.sent_seq(0) and not a.sent_seq(1)
+
+
+def _fbs(codec, t_us, seq, state=RigState.ENGAGED):
+    (st,) = codec.decode(_fb(t_us, seq, state))
+    return st
+
+
+def test_foreign_seq_after_ours_was_applied(caplog):
+    c = NativeCodec()
+    sp = Setpoint(np.zeros(6), np.array(LENGTHS))
+    # Before any of ours is applied a parked rig reports another seq (0 at power-up): fine.
+    assert not _fbs(c, 100, 0, RigState.PARKED).foreign
+    c.hold(sp)
+    assert not _fbs(c, 200, 0, RigState.PARKED).foreign
+    assert not _fbs(c, 300, c.seq, RigState.PARKED).foreign  # ours applied
+    # From then on, any seq we did not send is another host's (even on a parked rig).
+    other = (c.seq + 2**30) & 0xFFFFFFFF
+    with caplog.at_level("WARNING", logger="seacue.platform.native"):
+        assert _fbs(c, 400, other, RigState.PARKED).foreign
+    assert "another host commands the rig" in caplog.text
+    assert not _fbs(c, 500, c.seq).foreign and c.foreign == 1
+    # reset() forgets that ours was applied (a parked rig may have been taken over since, by
+    # right), but not the range sent: our earlier seq is still ours.
+    c.reset()
+    assert not _fbs(c, 600, other, RigState.PARKED).foreign
+    assert not _fbs(c, 700, c.seq, RigState.PARKING).foreign
+    assert _fbs(c, 800, other, RigState.PARKED).foreign
+
+
+def test_foreign_seq_on_a_moving_rig_before_ours_was_applied():
+    # A rig ENGAGING or ENGAGED under a seq we never sent: someone else drives it.
+    c = NativeCodec()
+    c.hold(Setpoint(np.zeros(6), np.array(LENGTHS)))
+    other = (c.seq - 1000) & 0xFFFFFFFF
+    assert _fbs(c, 100, other, RigState.ENGAGING).foreign
+    assert _fbs(c, 200, other, RigState.ENGAGED).foreign
+    assert not _fbs(c, 300, other, RigState.PARKING).foreign  # ramping down on its own
+
+
+def test_rig_restart_is_not_another_host():
+    c = NativeCodec()
+    c.motion(Setpoint(np.zeros(6), np.array(LENGTHS)))
+    assert not _fbs(c, 5_000_000, c.seq).foreign
+    st = _fbs(c, 1000, 0, RigState.PARKED)  # the clock went back: a restarted rig, seq 0
+    assert c.restarts == 1 and not st.foreign

@@ -1,29 +1,38 @@
-"""seacue's native rig protocol v1: a 48-byte command and a 48-byte feedback datagram.
+"""seacue's native rig protocol: a command and a feedback datagram, in two versions.
+
+v1 (48 bytes, ``SQC1`` / ``SQF1``) ends in a CRC-32; v2 (60 bytes, ``SQC2`` / ``SQF2``) has the
+same layout up to byte 43 and ends in the first 16 bytes of HMAC-SHA256 over bytes 0..43,
+with a key both ends share (:func:`seacue.wire.load_key`).
 
 Command (service -> rig), little-endian::
 
-    0   4s   magic b"SQC1"
+    0   4s   magic b"SQC1" (v2: b"SQC2")
     4   u32  seq, +1 per command, wraps
     8   u64  t_us, sender's monotonic clock [us]
     16  u8   kind: 1 LENGTHS, 2 PARK, 3 HOLD
     17  u8   flags (0)
     18  u16  reserved (0)
     20  6f32 actuator lengths [m], joint to joint
-    44  u32  CRC-32 (zlib.crc32) of bytes 0..43
+    44  u32  v1: CRC-32 (zlib.crc32) of bytes 0..43
+    44  16s  v2: HMAC-SHA256(key, bytes 0..43), first 16 bytes
 
 Feedback (rig -> service)::
 
-    0   4s   magic b"SQF1"
+    0   4s   magic b"SQF1" (v2: b"SQF2")
     4   u32  seq of the last command applied
     8   u64  t_us, rig's clock [us]
     16  u8   state: 0 PARKED, 1 ENGAGING, 2 ENGAGED, 3 PARKING, 4 FAULT
     17  u8   faults: 1 out of stroke, 2 velocity limit, 4 command timeout, 8 rejected packet
     18  u16  rejected packets (saturating)
     20  6f32 measured lengths [m]
-    44  u32  CRC-32 of bytes 0..43
+    44  u32  v1: CRC-32 of bytes 0..43
+    44  16s  v2: HMAC-SHA256(key, bytes 0..43), first 16 bytes
 
-A receiver drops and counts every datagram of the wrong size, magic, CRC or kind, with a NaN or
-infinite length, or (commands) with a ``seq`` not newer than the last applied one, modulo 2^32.
+Every encoder and decoder takes ``key``: None speaks v1, a key speaks v2. A receiver drops and
+counts every datagram of the wrong size, magic, CRC or MAC, of the other version (``unkeyed``:
+a v1 frame at a receiver with a key; ``keyed``: a v2 frame at a receiver without one), of a
+bad kind, with a NaN or infinite length, or (commands) with a ``seq`` not newer than the last
+applied one, modulo 2^32.
 
 :class:`NativeCodec` puts this protocol behind the common
 :class:`~seacue.platform.codec.RigCodec` interface.
@@ -31,8 +40,10 @@ infinite length, or (commands) with a ``seq`` not newer than the last applied on
 
 from __future__ import annotations
 
+import hmac
 import logging
 import math
+import secrets
 import struct
 import time
 import zlib
@@ -54,12 +65,15 @@ from seacue.platform.codec import (
     reason_of,
 )
 from seacue.platform.geometry import StewartGeometry
-from seacue.wire import check_frame, seq_newer
+from seacue.wire import MAC_SIZE, check_frame, check_mac_frame, mac16, seq_newer
 
 __all__ = [
     "COMMAND_MAGIC",
+    "COMMAND_MAGIC_V2",
     "FEEDBACK_MAGIC",
+    "FEEDBACK_MAGIC_V2",
     "MESSAGE_SIZE",
+    "MESSAGE_SIZE_V2",
     "RESTART_JUMP_US",
     "Command",
     "CommandReceiver",
@@ -74,6 +88,7 @@ __all__ = [
     "decode_feedback",
     "encode_command",
     "encode_feedback",
+    "message_size",
     "seq_newer",
 ]
 
@@ -81,10 +96,26 @@ log = logging.getLogger(__name__)
 
 COMMAND_MAGIC = b"SQC1"
 FEEDBACK_MAGIC = b"SQF1"
+COMMAND_MAGIC_V2 = b"SQC2"
+FEEDBACK_MAGIC_V2 = b"SQF2"
 MESSAGE_SIZE = 48
+MESSAGE_SIZE_V2 = 60
 _BODY = struct.Struct("<4sIQBBH6f")
 _CRC = struct.Struct("<I")
 assert _BODY.size + _CRC.size == MESSAGE_SIZE  # layout fixed by the protocol table
+assert _BODY.size + MAC_SIZE == MESSAGE_SIZE_V2
+#: The magic of each (kind, version): v1 without a key, v2 with one.
+_MAGIC = {
+    ("command", False): COMMAND_MAGIC,
+    ("command", True): COMMAND_MAGIC_V2,
+    ("feedback", False): FEEDBACK_MAGIC,
+    ("feedback", True): FEEDBACK_MAGIC_V2,
+}
+
+
+def message_size(key: bytes | None = None) -> int:
+    """The size of a native message [bytes]: 48 (v1, no key) or 60 (v2, with a key)."""
+    return MESSAGE_SIZE if key is None else MESSAGE_SIZE_V2
 
 
 class Kind(IntEnum):
@@ -117,7 +148,7 @@ class Fault(IntFlag):
 
 @dataclass(frozen=True)
 class Command:
-    """A native v1 command. ``lengths`` [m] (six values) are sent for every kind."""
+    """A native command. ``lengths`` [m] (six values) are sent for every kind."""
 
     seq: int
     t_us: int
@@ -128,7 +159,7 @@ class Command:
 
 @dataclass(frozen=True)
 class Feedback:
-    """A native v1 feedback message."""
+    """A native feedback message."""
 
     seq: int
     t_us: int
@@ -151,7 +182,15 @@ def _finite6(lengths: object, what: str) -> tuple[float, ...]:
 
 
 def _pack(
-    magic: bytes, seq: int, t_us: int, b16: int, b17: int, u18: int, lengths: object, what: str
+    magic: bytes,
+    seq: int,
+    t_us: int,
+    b16: int,
+    b17: int,
+    u18: int,
+    lengths: object,
+    what: str,
+    key: bytes | None,
 ) -> bytes:
     vals = _finite6(lengths, what)
     if not 0 <= seq < 2**32:
@@ -159,13 +198,16 @@ def _pack(
     if not 0 <= t_us < 2**64:
         raise ProtocolError(f"t_us must be in [0, 2^64), got {t_us}")
     body = _BODY.pack(magic, seq, t_us, b16, b17, u18, *vals)
-    return body + _CRC.pack(zlib.crc32(body))
+    if key is None:
+        return body + _CRC.pack(zlib.crc32(body))
+    return body + mac16(key, body)
 
 
-def encode_command(cmd: Command) -> bytes:
-    """The 48-byte datagram of ``cmd``; raises :class:`ProtocolError` on non-finite lengths."""
+def encode_command(cmd: Command, key: bytes | None = None) -> bytes:
+    """The datagram of ``cmd``: v1 (48 bytes) without ``key``, v2 (60 bytes, MAC) with it;
+    raises :class:`ProtocolError` on non-finite lengths."""
     return _pack(
-        COMMAND_MAGIC,
+        _MAGIC["command", key is not None],
         cmd.seq,
         cmd.t_us,
         int(Kind(cmd.kind)),
@@ -173,13 +215,14 @@ def encode_command(cmd: Command) -> bytes:
         0,
         cmd.lengths,
         "command lengths",
+        key,
     )
 
 
-def encode_feedback(fb: Feedback) -> bytes:
-    """The 48-byte datagram of ``fb``."""
+def encode_feedback(fb: Feedback, key: bytes | None = None) -> bytes:
+    """The datagram of ``fb``: v1 without ``key``, v2 with it."""
     return _pack(
-        FEEDBACK_MAGIC,
+        _MAGIC["feedback", key is not None],
         fb.seq,
         fb.t_us,
         int(RigState(fb.state)),
@@ -187,27 +230,42 @@ def encode_feedback(fb: Feedback) -> bytes:
         min(int(fb.rejected), 0xFFFF),
         fb.lengths,
         "feedback lengths",
+        key,
     )
 
 
-def _unpack(data: bytes, magic: bytes) -> tuple:
-    check_frame(data, MESSAGE_SIZE, magic)
+def _unpack(data: bytes, what: str, key: bytes | None) -> tuple:
+    keyed = key is not None
+    other = _MAGIC[what, not keyed]
+    if bytes(data[0:4]) == other:
+        if keyed:
+            raise ProtocolError(
+                f"unkeyed: a v1 frame ({other.decode()}, no MAC) where a key is configured"
+            )
+        raise ProtocolError(
+            f"keyed: a v2 frame ({other.decode()}, with a MAC) where no key is configured"
+        )
+    if keyed:
+        check_mac_frame(data, MESSAGE_SIZE_V2, _MAGIC[what, True], key)  # type: ignore[arg-type]
+    else:
+        check_frame(data, MESSAGE_SIZE, _MAGIC[what, False])
     fields = _BODY.unpack_from(data, 0)
     if not all(math.isfinite(v) for v in fields[6:12]):
         raise ProtocolError(f"nonfinite: lengths {fields[6:12]}")
     return fields
 
 
-def decode_command(data: bytes) -> Command:
-    """Parse a command datagram.
+def decode_command(data: bytes, key: bytes | None = None) -> Command:
+    """Parse a command datagram (v1 without ``key``, v2 with it).
 
     Raises
     ------
     ProtocolError
-        Whose message starts with the reason: ``size``, ``magic``, ``crc``, ``kind`` or
-        ``nonfinite``.
+        Whose message starts with the reason: ``size``, ``magic``, ``crc`` (v1), ``mac``
+        (v2), ``unkeyed`` (a v1 frame, but ``key`` is given), ``keyed`` (a v2 frame, but no
+        ``key``), ``kind`` or ``nonfinite``.
     """
-    _, seq, t_us, kind, flags, _, *lengths = _unpack(data, COMMAND_MAGIC)
+    _, seq, t_us, kind, flags, _, *lengths = _unpack(data, "command", key)
     try:
         k = Kind(kind)
     except ValueError:
@@ -215,10 +273,10 @@ def decode_command(data: bytes) -> Command:
     return Command(seq, t_us, k, tuple(lengths), flags)  # type: ignore[arg-type]
 
 
-def decode_feedback(data: bytes) -> Feedback:
+def decode_feedback(data: bytes, key: bytes | None = None) -> Feedback:
     """Parse a feedback datagram (reasons as :func:`decode_command`, ``state`` for a bad
     state byte)."""
-    _, seq, t_us, state, faults, rejected, *lengths = _unpack(data, FEEDBACK_MAGIC)
+    _, seq, t_us, state, faults, rejected, *lengths = _unpack(data, "feedback", key)
     try:
         st = RigState(state)
     except ValueError:
@@ -229,16 +287,21 @@ def decode_feedback(data: bytes) -> Feedback:
 class CommandReceiver:
     """Validates incoming command datagrams; counts and drops every bad or stale one.
 
+    Parameters
+    ----------
+    key : bytes, optional
+        The shared key: with it only v2 commands are accepted, without it only v1.
+
     Attributes
     ----------
     last_seq : int or None
         ``seq`` of the last accepted command.
     rejected : collections.Counter
-        Rejections by reason (``size``, ``magic``, ``crc``, ``kind``, ``nonfinite``,
-        ``stale``).
+        Rejections by reason (those of :func:`decode_command`, and ``stale``).
     """
 
-    def __init__(self) -> None:
+    def __init__(self, key: bytes | None = None) -> None:
+        self.key = key
         self.last_seq: int | None = None
         self.rejected: Counter[str] = Counter()
         self.accepted = 0
@@ -255,7 +318,7 @@ class CommandReceiver:
     def accept(self, data: bytes) -> Command | None:
         """The command in ``data`` if valid and newer than the last one, else ``None``."""
         try:
-            cmd = decode_command(data)
+            cmd = decode_command(data, self.key)
         except ProtocolError as exc:
             self.rejected[str(exc).split(":", 1)[0]] += 1
             return None
@@ -281,13 +344,16 @@ RESTART_JUMP_US = 1_000_000
 
 
 class NativeCodec:
-    """The native protocol v1 behind the :class:`~seacue.platform.codec.RigCodec` interface.
+    """The native protocol behind the :class:`~seacue.platform.codec.RigCodec` interface:
+    v1 without a key, v2 (HMAC-SHA256) with one.
 
-    Commands carry lengths and a sequence number (+1 per command, wrapping); with a stroke
-    (given, or the geometry's) every command is refused, with
-    :class:`~seacue.errors.ProtocolError`, when a length lies outside it as the rig reads
-    it, i.e. after rounding to float32 (:func:`~seacue.platform.codec.float32_within`; a
-    length exactly on ``l_max`` is sent as the float32 just below it).
+    Commands carry lengths and a sequence number (+1 per command, wrapping) that starts at a
+    random 32-bit value (:func:`secrets.randbits`) in every instance, so that two hosts (or
+    two runs of one) never count alike; with a stroke (given, or the geometry's) every
+    command is refused, with :class:`~seacue.errors.ProtocolError`, when a length lies
+    outside it as the rig reads it, i.e. after rounding to float32
+    (:func:`~seacue.platform.codec.float32_within`; a length exactly on ``l_max`` is sent as
+    the float32 just below it).
 
     Feedback is accepted only when it is valid and newer than the last accepted one by the
     rig's clock ``t_us``, or, at the same ``t_us``, by ``seq``:
@@ -301,7 +367,17 @@ class NativeCodec:
       plausible on a rig's link; a rig that restarted is (it reports PARKED, which latches a
       running session's FAULT).
 
-    :meth:`reset` forgets the ordering (:meth:`RigSession.reset` calls it).
+    **Another host.** The codec remembers the range of ``seq`` it has sent
+    (:meth:`sent_seq`). A status is marked ``foreign`` (and counted in ``foreign``) when its
+    applied ``seq`` is not one this codec sent and either a ``seq`` it sent has been applied
+    before (since the last :meth:`reset` or rig restart), or the rig reports ENGAGING or
+    ENGAGED: then another host commands the rig. Before any of its commands is applied, a
+    parked rig reporting another ``seq`` (0 at power-up, a previous host's last) is not
+    foreign.
+
+    :meth:`reset` forgets the feedback ordering and whether one of this codec's commands was
+    applied (:meth:`RigSession.reset` calls it); it keeps the range sent, since the rig may
+    still report a command sent before the reset, and numbering goes on from there.
 
     Parameters
     ----------
@@ -314,6 +390,19 @@ class NativeCodec:
     stroke : (float, float), optional
         ``(l_min, l_max)`` [m] that every command's lengths must lie in; default the
         geometry's stroke, or no check without a geometry.
+    key : bytes, optional
+        The shared key (:func:`seacue.wire.load_key`): with it the codec speaks v2 only
+        (commands with a MAC; v1 feedback is rejected as ``unkeyed``, a bad MAC as ``mac``);
+        without it v1 only (v2 feedback is rejected as ``keyed``).
+
+    Attributes
+    ----------
+    seq : int
+        The last ``seq`` sent (before the first command: the one before it).
+    rejected : collections.Counter
+        Feedback rejected, by reason.
+    accepted, restarts, foreign : int
+        Feedback accepted; rig restarts seen; accepted statuses marked foreign.
     """
 
     name = "native"
@@ -324,6 +413,7 @@ class NativeCodec:
         geometry: StewartGeometry | None = None,
         clock_us: Callable[[], int] | None = None,
         stroke: tuple[float, float] | None = None,
+        key: bytes | None = None,
     ) -> None:
         self.geometry = geometry
         self.clock_us = clock_us or (lambda: time.monotonic_ns() // 1000)
@@ -335,16 +425,34 @@ class NativeCodec:
                 raise ProtocolError(f"stroke must satisfy 0 < l_min < l_max, got {stroke}")
             stroke = (lo, hi)
         self.stroke = stroke
-        self.seq = 0
+        if key is not None and not isinstance(key, bytes | bytearray):
+            raise ProtocolError(f"key must be bytes, got {type(key).__name__}")
+        self.key = None if key is None else bytes(key)
+        self.seq = secrets.randbits(32)
+        self._first_seq = (self.seq + 1) & 0xFFFFFFFF
+        self._n_sent = 0
+        self._ours_applied = False
         self.rejected: Counter[str] = Counter()
         self.accepted = 0
         self.restarts = 0
+        self.foreign = 0
         self._last_fb: tuple[int, int] | None = None
         self._pose = None if geometry is None else PoseTracker(geometry, self.rejected)
 
+    @property
+    def version(self) -> int:
+        """The protocol version spoken: 1 without a key, 2 with one."""
+        return 1 if self.key is None else 2
+
+    def sent_seq(self, seq: int) -> bool:
+        """True if ``seq`` is one this codec has sent (its range, modulo 2^32)."""
+        return ((int(seq) - self._first_seq) & 0xFFFFFFFF) < self._n_sent
+
     def reset(self) -> None:
-        """Forget the feedback ordering (and the pose warm start)."""
+        """Forget the feedback ordering, whether a command of ours was applied, and the pose
+        warm start (the range of ``seq`` sent is kept)."""
         self._last_fb = None
+        self._ours_applied = False
         if self._pose is not None:
             self._pose.guess = None
 
@@ -353,8 +461,11 @@ class NativeCodec:
             lengths = float32_within(sp.lengths, self.stroke, what="native command lengths")
         else:
             lengths = tuple(sp.lengths.tolist())
-        self.seq = (self.seq + 1) & 0xFFFFFFFF
-        return encode_command(Command(self.seq, self.clock_us(), kind, lengths))  # type: ignore[arg-type]
+        seq = (self.seq + 1) & 0xFFFFFFFF
+        data = encode_command(Command(seq, self.clock_us(), kind, lengths), self.key)  # type: ignore[arg-type]
+        self.seq = seq
+        self._n_sent = min(self._n_sent + 1, 1 << 32)
+        return data
 
     def connect(self, sp: Setpoint) -> bytes:
         """HOLD: the native rig needs no set-up, but it answers only datagrams (and then the
@@ -399,6 +510,7 @@ class NativeCodec:
                     last_t,
                 )
                 self.restarts += 1
+                self._ours_applied = False  # a restarted rig reports its power-up seq
             elif fb.t_us == last_t and not seq_newer(fb.seq, last_seq):
                 self.rejected["stale"] += 1
                 return False
@@ -408,13 +520,14 @@ class NativeCodec:
     def decode(self, data: bytes) -> list[RigStatus]:
         """The status in one feedback datagram (empty list if rejected)."""
         try:
-            fb = decode_feedback(data)
+            fb = decode_feedback(data, self.key)
         except ProtocolError as exc:
             self.rejected[reason_of(exc)] += 1
             return []
         if not self._in_order(fb):
             return []
         self.accepted += 1
+        foreign = self._is_foreign(fb)
         lengths = np.array(fb.lengths)
         pose = self._pose(lengths) if self._pose is not None else None
         return [
@@ -426,35 +539,91 @@ class NativeCodec:
                 lengths=lengths,
                 pose=pose,
                 seq=fb.seq,
+                foreign=foreign,
             )
         ]
+
+    def _is_foreign(self, fb: Feedback) -> bool:
+        if self.sent_seq(fb.seq):
+            self._ours_applied = True
+            return False
+        if not (self._ours_applied or fb.state in (RigState.ENGAGING, RigState.ENGAGED)):
+            return False
+        self.foreign += 1
+        if self.foreign == 1:
+            log.warning(
+                "native rig reports seq %d (%s), which this host never sent: another host "
+                "commands the rig",
+                fb.seq,
+                fb.state.name,
+            )
+        return True
 
 
 class NativeStreamDecoder:
     """Splits a byte stream (a serial link) into native messages.
 
-    A message starts at the magic and is 48 bytes long; one whose CRC does not match is
-    dropped and the search resumes one byte after its magic.
+    A message starts at the magic and is 48 bytes long (v1) or 60 (v2, with ``key``); one
+    whose CRC or MAC does not match is dropped and the search resumes one byte after its
+    magic. The other version's magic is counted (``unkeyed`` or ``keyed``, as by the
+    datagram decoders) and skipped the same way, so that a link whose two ends disagree
+    about the key says so.
+
+    Parameters
+    ----------
+    magic : bytes
+        The v1 magic of the messages to find (:data:`COMMAND_MAGIC` or
+        :data:`FEEDBACK_MAGIC`); with ``key``, its v2 counterpart is searched for.
+    key : bytes, optional
+        The shared key (v2).
 
     Attributes
     ----------
     rejected : collections.Counter
-        ``sync`` (bytes skipped) and ``crc`` (candidate messages dropped).
+        ``sync`` (bytes skipped), ``crc`` or ``mac`` (candidate messages dropped),
+        ``unkeyed`` / ``keyed`` (messages of the other version).
     """
 
-    def __init__(self, magic: bytes = COMMAND_MAGIC) -> None:
-        self.magic = magic
+    def __init__(self, magic: bytes = COMMAND_MAGIC, key: bytes | None = None) -> None:
+        what = "command" if magic in (COMMAND_MAGIC, COMMAND_MAGIC_V2) else "feedback"
+        if magic not in (_MAGIC[what, False], _MAGIC[what, True]):
+            raise ProtocolError(f"unknown native magic {magic!r}")
+        self.key = None if key is None else bytes(key)
+        self.magic = _MAGIC[what, self.key is not None]
+        self._other = _MAGIC[what, self.key is None]
+        self._other_reason = "unkeyed" if self.key is not None else "keyed"
+        self.size = message_size(self.key)
         self.buffer = bytearray()
         self.rejected: Counter[str] = Counter()
 
+    @property
+    def dropped(self) -> int:
+        """Candidate messages dropped (bad CRC or MAC, other version)."""
+        r = self.rejected
+        return r["crc"] + r["mac"] + r["unkeyed"] + r["keyed"]
+
+    def _valid(self, buf: bytearray) -> bool:
+        body = bytes(buf[0:44])
+        if self.key is None:
+            (crc,) = _CRC.unpack_from(buf, 44)
+            return zlib.crc32(body) == crc
+        return hmac.compare_digest(mac16(self.key, body), bytes(buf[44 : self.size]))
+
     def feed(self, data: bytes) -> list[bytes]:
-        """Append ``data``; return the complete, CRC-valid messages now in the buffer."""
+        """Append ``data``; return the complete, CRC- (or MAC-) valid messages now in the
+        buffer."""
         buf = self.buffer
         buf += data
         out: list[bytes] = []
         keep = len(self.magic) - 1
         while True:
             i = buf.find(self.magic)
+            j = buf.find(self._other)
+            if j >= 0 and (i < 0 or j < i):
+                self.rejected["sync"] += j
+                del buf[: j + 1]
+                self.rejected[self._other_reason] += 1
+                continue
             if i < 0:
                 drop = max(0, len(buf) - keep)
                 self.rejected["sync"] += drop
@@ -463,13 +632,12 @@ class NativeStreamDecoder:
             if i:
                 self.rejected["sync"] += i
                 del buf[:i]
-            if len(buf) < MESSAGE_SIZE:
+            if len(buf) < self.size:
                 break
-            (crc,) = _CRC.unpack_from(buf, 44)
-            if zlib.crc32(buf[0:44]) == crc:
-                out.append(bytes(buf[:MESSAGE_SIZE]))
-                del buf[:MESSAGE_SIZE]
+            if self._valid(buf):
+                out.append(bytes(buf[: self.size]))
+                del buf[: self.size]
             else:
-                self.rejected["crc"] += 1
+                self.rejected["crc" if self.key is None else "mac"] += 1
                 del buf[:1]
         return out
