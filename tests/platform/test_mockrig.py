@@ -275,3 +275,56 @@ def test_datagrams_are_answered_but_not_applied_while_parking():
     assert all(fb.seq == seq for fb in replies)  # the last command applied before SIGINT
     summary = json.loads(rig.stdout)
     assert summary["accepted"] == seq and summary["final_state"] == "PARKED"
+
+
+# -- binding: the rig obeys the host that engaged it --------------------------------------
+
+
+@pytest.mark.slow
+def test_a_third_party_cannot_take_over_an_engaged_rig():
+    # The host engages the rig, then a third party on another port streams LENGTHS 0.05 m
+    # above neutral with seq + 2^30 (newer than every host seq by the rig's rule).
+    with MockRigProcess(["--ramp-speed", "1.0", "--json"], capture_stdout=True) as rig:
+        addr = ("127.0.0.1", rig.port)
+        host = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        host.bind(("127.0.0.1", 0))
+        intruder = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        intruder.bind(("127.0.0.1", 0))
+        seq = 1000
+        host_fb, intruder_fb = [], []
+        try:
+            for _ in range(60):  # 0.6 s: engaged (0.19 m at 1 m/s takes 0.19 s)
+                seq += 1
+                host.sendto(_cmd(seq), addr)
+                time.sleep(0.01)
+            host_fb += _recv_all(host, 0.0)
+            high = tuple(v + 0.05 for v in HOME)
+            sent_by_intruder = 0
+            for _ in range(100):  # 1 s of both
+                seq += 1
+                host.sendto(_cmd(seq), addr)
+                intruder.sendto(_cmd(seq + 2**30, high), addr)
+                sent_by_intruder += 1
+                time.sleep(0.01)
+                host_fb += _recv_all(host, 0.0)
+                intruder_fb += _recv_all(intruder, 0.0)
+            host_fb += _recv_all(host, 0.1)
+            intruder_fb += _recv_all(intruder, 0.1)
+            code = rig.stop()
+        finally:
+            host.close()
+            intruder.close()
+    assert code == 0
+    summary = json.loads(rig.stdout)
+    # Every host command was applied, none of the intruder's.
+    assert summary["accepted"] == seq - 1000
+    assert summary["rejected_by_reason"] == {"foreign_host": sent_by_intruder}
+    assert summary["last_seq"] == seq
+    # The host's feedback shows its own seq and the rig at neutral (servo error under 1e-4 m
+    # after 1 s on a fixed target); the intruder is answered, with the host's seq, bit 8 set.
+    assert host_fb[-1].seq == seq and host_fb[-1].state is RigState.ENGAGED
+    np.testing.assert_allclose(host_fb[-1].lengths, HOME, atol=1e-4)
+    assert len(intruder_fb) >= sent_by_intruder // 2  # answered (loopback loses nothing;
+    # half leaves room for replies still queued when the socket closed under load)
+    assert all(fb.seq <= seq and fb.seq > 1000 for fb in intruder_fb)
+    assert all(fb.faults & Fault.REJECTED_PACKET for fb in intruder_fb)

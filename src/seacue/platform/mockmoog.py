@@ -23,6 +23,13 @@ It emulates what the host sees of an MBC, on the configured Stewart geometry:
   LENGTH mode, the lengths (feedback-type bit set); discrete I/O BASE_AT_HOME when settled,
   AMP_ENABLE_CMD while powered.
 
+- One host at a time: the accepted engage (START or ENGAGE) binds the MBC to its sender; until
+  it has been at rest (not powered, on the park lengths) for
+  :data:`~seacue.platform.mockrig.SEQ_FORGET_PARKED_S`, frames from any other sender are
+  rejected unread (counted ``foreign_host``): they neither move the rig, nor feed its
+  watchdog, nor latch a fault. They are still answered (the MBC's response carries no field
+  that could tell that host it is not in control; the protocol has no sequence number).
+
 The thresholds (watchdog time, low-rate detection) of a real MBC are in CDS7237/7238, which
 were not available; LOW_IDLE_RATE is not emulated.
 """
@@ -37,7 +44,7 @@ from seacue.errors import KinematicsError, ProtocolError
 from seacue.platform.codec import reason_of
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
-from seacue.platform.mockrig import ActuatorSim, MockRigParams
+from seacue.platform.mockrig import SEQ_FORGET_PARKED_S, ActuatorSim, MockRigParams
 from seacue.platform.moog import (
     MCW,
     START_HEAVE_MIN,
@@ -96,6 +103,9 @@ class MoogMockRig(ActuatorSim):
         self._last_valid = now
         self._pending: np.ndarray | None = None
         self._pose_guess: np.ndarray | None = None
+        self.bound = False
+        self.peer: object = None
+        self._rest_since: float | None = None
         self.transitions: list[tuple[float, MoogState]] = [(now, self.state)]
 
     # -- state ----------------------------------------------------------------------------------
@@ -131,9 +141,29 @@ class MoogMockRig(ActuatorSim):
             lengths = inverse_kinematics(self.geometry, self.config.dof_to_pose(values))
         return lengths if self.geometry.within_stroke(lengths) else None
 
-    def handle_input(self, data: bytes, now: float, stream: bool = False) -> bool:
-        """One datagram received at ``now``; True if it was a valid frame."""
+    def _release_if_rested(self, now: float) -> None:
+        if not self.parked:
+            self._rest_since = None
+            return
+        if self._rest_since is None:
+            self._rest_since = now
+        if self.bound and now - self._rest_since >= SEQ_FORGET_PARKED_S:
+            log.info("MBC at rest for %.1f s: released by %s", now - self._rest_since, self.peer)
+            self.bound = False
+            self.peer = None
+
+    def handle_input(
+        self, data: bytes, now: float, stream: bool = False, peer: object = None
+    ) -> bool:
+        """One datagram received at ``now`` from ``peer``; True if it was a valid frame from
+        the host the MBC obeys."""
         self.advance(now)
+        self._release_if_rested(now)
+        if self.bound and peer != self.peer:
+            self.rejected["foreign_host"] = self.rejected.get("foreign_host", 0) + 1
+            if self.rejected["foreign_host"] == 1:
+                log.warning("rejected a frame from %s: the MBC is bound to %s", peer, self.peer)
+            return False
         try:
             mcw, values = decode_frame(data)
         except ProtocolError as exc:
@@ -157,6 +187,10 @@ class MoogMockRig(ActuatorSim):
                 self.ignored += 1
         elif mcw in (MCW.START, MCW.ENGAGE):
             self._engage(mcw, values, now)
+            if self.state is MoogState.STANDBY and not self.bound:
+                self.bound = True
+                self.peer = peer
+                log.info("engaged by %s: bound to it", peer)
         elif mcw is MCW.PARK:
             if st in (MoogState.ENGAGED, MoogState.STANDBY):
                 self._set_state(MoogState.PARKING, now)
@@ -266,8 +300,8 @@ class MoogMockRig(ActuatorSim):
             values,  # type: ignore[arg-type]
         )
 
-    def reply(self, now: float) -> bytes:
-        """The 40-byte response datagram."""
+    def reply(self, now: float, peer: object = None) -> bytes:
+        """The 40-byte response datagram (the same for every ``peer``)."""
         return encode_response(self.response(now))
 
     def summary(self) -> dict[str, object]:

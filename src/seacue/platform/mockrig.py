@@ -1,4 +1,4 @@
-"""A simulated 6-actuator rig that speaks the native protocol v1.
+"""A simulated 6-actuator rig that speaks the native protocol (v1, or v2 with a key).
 
 :class:`MockRig` is the rig itself (state machine, actuator dynamics, faults), driven by explicit
 times so that tests can run it faster than real time; :func:`serve` puts it on a UDP socket or a
@@ -20,6 +20,19 @@ ignored for up to 2^31 commands). That is safe: the ``seq`` rule exists to drop 
 and reordered datagrams, and a datagram delayed by more than a second is not plausible on a
 rig's link (UDP on a LAN, a serial line); and whatever is accepted then can only start the
 engage ramp of a parked rig at ``ramp_speed``, as a new host's first command would.
+
+**One host at a time.** The command that engages the rig binds it to its sender (the host's
+address and port, ``peer``): from then on the rig applies commands only from that host, until
+it has been PARKED for :data:`SEQ_FORGET_PARKED_S` again. A datagram from any other sender is
+rejected unread (counted ``foreign_host``) and answered with a feedback message that carries
+the bound host's applied ``seq`` and fault bit 8, so that a second host sees that it does not
+command the rig (:class:`~seacue.platform.native.NativeCodec` marks such a status
+``foreign``); unsolicited feedback goes to the bound host only. A stranger's datagrams never
+refresh the watchdog and never set bit 8 in the bound host's feedback (the ``rejected`` count
+there includes them).
+
+With a key the rig speaks v2 only: v1 commands are rejected (``unkeyed``), as are commands
+whose MAC does not match (``mac``), and its feedback carries the MAC.
 """
 
 from __future__ import annotations
@@ -159,13 +172,30 @@ class MockRig(ActuatorSim):
         Behaviour.
     now : float
         Start time [s].
+    key : bytes, optional
+        The shared key: v2 only with it, v1 only without.
+
+    Attributes
+    ----------
+    peer : object
+        The host the rig is bound to (any hashable sender identity: ``(address, port)`` on
+        UDP), or None while it is free (:attr:`bound`).
     """
 
     protocol = "native"
 
-    def __init__(self, geometry: StewartGeometry, params: MockRigParams, now: float) -> None:
+    def __init__(
+        self,
+        geometry: StewartGeometry,
+        params: MockRigParams,
+        now: float,
+        key: bytes | None = None,
+    ) -> None:
         super().__init__(geometry, params)
-        self.receiver = CommandReceiver()
+        self.key = None if key is None else bytes(key)
+        self.receiver = CommandReceiver(self.key)
+        self.bound = False
+        self.peer: object = None
         self.state = RigState.PARKED
         self.applied_seq = 0
         self.stroke_rejections = 0
@@ -185,23 +215,34 @@ class MockRig(ActuatorSim):
     def rejected(self) -> int:
         """Datagrams rejected (malformed, stale or out of stroke; on a stream, also the
         candidate messages with a bad CRC)."""
-        stream = self._stream.rejected["crc"] if self._stream is not None else 0
+        stream = self._stream.dropped if self._stream is not None else 0
         return self.receiver.rejected_total + self.stroke_rejections + stream
 
-    def handle(self, data: bytes, now: float) -> Command | None:
-        """Process one datagram received at ``now``; returns the command if it was applied."""
+    def is_stranger(self, peer: object) -> bool:
+        """True if the rig is bound to another host than ``peer``."""
+        return self.bound and peer != self.peer
+
+    def handle(self, data: bytes, now: float, peer: object = None) -> Command | None:
+        """Process one datagram received at ``now`` from ``peer`` (the sender's identity,
+        e.g. ``(address, port)``); returns the command if it was applied."""
         self.advance(now)
-        if (
-            self.state is RigState.PARKED
-            and self.receiver.last_seq is not None
-            and now - self._parked_at >= SEQ_FORGET_PARKED_S
-        ):
-            log.info(
-                "parked for %.1f s: forgetting the last seq %d (a new host may start again)",
-                now - self._parked_at,
-                self.receiver.last_seq,
-            )
-            self.receiver.forget_seq()
+        if self.state is RigState.PARKED and now - self._parked_at >= SEQ_FORGET_PARKED_S:
+            if self.receiver.last_seq is not None:
+                log.info(
+                    "parked for %.1f s: forgetting the last seq %d (a new host may start again)",
+                    now - self._parked_at,
+                    self.receiver.last_seq,
+                )
+                self.receiver.forget_seq()
+            if self.bound:
+                log.info("parked for %.1f s: released by %s", now - self._parked_at, self.peer)
+                self.bound = False
+                self.peer = None
+        if self.is_stranger(peer):
+            self.receiver.rejected["foreign_host"] += 1
+            if self.receiver.rejected["foreign_host"] == 1:
+                log.warning("rejected a datagram from %s: the rig is bound to %s", peer, self.peer)
+            return None
         cmd = self.receiver.accept(data)
         if cmd is None:
             self._events |= Fault.REJECTED_PACKET
@@ -218,6 +259,10 @@ class MockRig(ActuatorSim):
             if self.state in (RigState.PARKED, RigState.PARKING):
                 self._latched &= ~Fault.COMMAND_TIMEOUT
                 self._set_state(RigState.ENGAGING, now)
+                if not self.bound:
+                    self.bound = True
+                    self.peer = peer
+                    log.info("engaged by %s: bound to it", peer)
         elif cmd.kind is Kind.PARK:
             if self.state is not RigState.PARKED:
                 self._set_state(RigState.PARKING, now)
@@ -234,24 +279,26 @@ class MockRig(ActuatorSim):
 
     # -- the face serve() uses (shared by every mock protocol) --------------------------------
 
-    def handle_input(self, data: bytes, now: float, stream: bool = False) -> bool:
-        """A datagram (or, with ``stream``, a chunk of a serial byte stream); True if a
-        command was applied."""
+    def handle_input(
+        self, data: bytes, now: float, stream: bool = False, peer: object = None
+    ) -> bool:
+        """A datagram from ``peer`` (or, with ``stream``, a chunk of a serial byte stream);
+        True if a command was applied."""
         if not stream:
-            return self.handle(data, now) is not None
+            return self.handle(data, now, peer) is not None
         if self._stream is None:
-            self._stream = NativeStreamDecoder()
+            self._stream = NativeStreamDecoder(key=self.key)
         before = self._stream.rejected.total()
         applied = False
         for msg in self._stream.feed(data):
-            applied |= self.handle(msg, now) is not None
+            applied |= self.handle(msg, now, peer) is not None
         if self._stream.rejected.total() > before:
             self._events |= Fault.REJECTED_PACKET
         return applied
 
-    def reply(self, now: float) -> bytes:
-        """The feedback datagram to send now."""
-        return encode_feedback(self.feedback(now))
+    def reply(self, now: float, peer: object = None) -> bytes:
+        """The feedback datagram to send now to ``peer`` (see :meth:`feedback`)."""
+        return encode_feedback(self.feedback(now, peer), self.key)
 
     @property
     def parked(self) -> bool:
@@ -300,11 +347,16 @@ class MockRig(ActuatorSim):
 
     # -- outputs ------------------------------------------------------------------------------
 
-    def feedback(self, now: float) -> Feedback:
-        """Feedback at ``now``; reports and clears the event fault bits."""
+    def feedback(self, now: float, peer: object = None) -> Feedback:
+        """Feedback at ``now`` for ``peer``: reports and clears the event fault bits, or, for
+        a host the rig is not bound to, reports the rejected-packet bit (its datagrams are
+        not applied) and leaves the bound host's events alone."""
         self.advance(now)
-        faults = self._events | self._latched
-        self._events = Fault.NONE
+        if self.is_stranger(peer):
+            faults = Fault.REJECTED_PACKET | self._latched
+        else:
+            faults = self._events | self._latched
+            self._events = Fault.NONE
         # The rig's clock stamps every feedback message distinctly (replies to datagrams
         # handled at one instant would otherwise repeat t_us and seq: a host drops repeats).
         t_us = max(round((now - self._t0) * 1e6), self._last_t_us + 1)
@@ -333,6 +385,7 @@ class MockRig(ActuatorSim):
             "rejected_by_reason": reasons,
             "last_seq": self.applied_seq,
             "states": [s.name for _, s in self.transitions],
+            "version": 1 if self.key is None else 2,
         }
 
 

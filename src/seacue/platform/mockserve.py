@@ -3,10 +3,13 @@
 :func:`serve` runs one of the mock rigs (native :class:`~seacue.platform.mockrig.MockRig`,
 Moog :class:`~seacue.platform.mockmoog.MoogMockRig`, template
 :class:`~seacue.platform.mocktemplate.TemplateMockRig`) on a UDP socket or a serial port:
-every datagram (or serial chunk) is handed to the rig, its reply (if the protocol has one) goes
-back to the sender at once, and at least every ``feedback_period_s`` to the last sender of a
-valid command. SIGINT or SIGTERM parks the rig (ramping at ``ramp_speed``) and returns; while
-it parks, datagrams are still answered (the rig's state, PARKING) but not applied.
+every datagram (or serial chunk) is handed to the rig with its sender's ``(address, port)``,
+its reply (if the protocol has one) goes back to the sender at once, and at least every
+``feedback_period_s`` to the last sender of an applied command (the host the rig is bound to,
+if it is: each mock rig obeys only the host that engaged it until it has been at rest for a
+second; see :mod:`seacue.platform.mockrig`). SIGINT or SIGTERM parks the rig (ramping at
+``ramp_speed``) and returns; while it parks, datagrams are still answered (the rig's state,
+PARKING) but not applied.
 """
 
 from __future__ import annotations
@@ -45,11 +48,14 @@ class MockFrontEnd(Protocol):
     lengths: np.ndarray
     target: np.ndarray
 
-    def handle_input(self, data: bytes, now: float, stream: bool = False) -> bool:
-        """Process input; True if a command was applied."""
+    def handle_input(
+        self, data: bytes, now: float, stream: bool = False, peer: object = None
+    ) -> bool:
+        """Process input from ``peer`` (the sender: ``(address, port)`` on UDP); True if a
+        command was applied."""
 
-    def reply(self, now: float) -> bytes:
-        """The reply to send now (empty if none)."""
+    def reply(self, now: float, peer: object = None) -> bytes:
+        """The reply to send now to ``peer`` (empty if none)."""
 
     def advance(self, now: float) -> None:
         """Integrate up to ``now``."""
@@ -69,6 +75,14 @@ class MockFrontEnd(Protocol):
         """Counters for a report."""
 
 
+def _check_key(protocol: str, key: bytes | None) -> None:
+    if key is not None and protocol != "native":
+        raise ConfigError(
+            f"a key (--key-file) is for the native protocol v2 only; the {protocol} protocol "
+            "has no integrity check (run it on a dedicated network or cable)"
+        )
+
+
 def make_mock_rig(
     protocol: str,
     geometry: StewartGeometry,
@@ -76,10 +90,13 @@ def make_mock_rig(
     now: float,
     moog: MoogConfig | None = None,
     template: TemplateConfig | None = None,
+    key: bytes | None = None,
 ) -> MockFrontEnd:
-    """The mock rig for ``protocol`` (``native``, ``moog`` or ``template``)."""
+    """The mock rig for ``protocol`` (``native``, ``moog`` or ``template``); ``key`` (native
+    only) makes the native rig speak v2."""
+    _check_key(protocol, key)
     if protocol == "native":
-        return MockRig(geometry, params, now)
+        return MockRig(geometry, params, now, key=key)
     if protocol == "moog":
         from seacue.platform.mockmoog import MoogMockRig
 
@@ -215,6 +232,7 @@ def serve(
     telemetry: str | Path | None = None,
     telemetry_period_s: float = 0.01,
     restore_signals: bool = True,
+    key: bytes | None = None,
 ) -> dict[str, object]:
     """Run a mock rig until SIGINT or SIGTERM (or ``max_duration_s``); then park and return.
 
@@ -243,6 +261,8 @@ def serve(
         a Python handler, the interpreter keeps while it shuts down): for a process that
         exits next (``seacue mock-rig``), so that a second signal (a second Ctrl-C, a
         supervisor's SIGTERM after SIGINT) cannot kill it between parking and exit status 0.
+    key : bytes, optional
+        The shared key (native protocol only): the rig then speaks v2 only.
 
     Returns
     -------
@@ -254,6 +274,7 @@ def serve(
         raise ConfigError(f"unknown protocol {protocol!r}; valid: {', '.join(PROTOCOLS)}")
     if protocol == "moog" and serial_url is not None:
         raise ConfigError("the Moog 6DOF2000E interface is Ethernet (UDP) only; drop --serial")
+    _check_key(protocol, key)
     link: _UdpLink | _SerialLink = _SerialLink(serial_url) if serial_url else _UdpLink(host, port)
     stream = serial_url is not None
     stop = {"flag": False}
@@ -264,7 +285,7 @@ def serve(
 
     old = {s: signal.signal(s, _on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     start = time.monotonic()
-    rig = make_mock_rig(protocol, geometry, params, start, moog, template)
+    rig = make_mock_rig(protocol, geometry, params, start, moog, template, key)
     writer = None
     if telemetry is not None:
         writer = TelemetryWriter(
@@ -302,14 +323,20 @@ def serve(
             for data, addr in link.recv():
                 datagrams += 1
                 # While parking the rig applies nothing, but still answers every datagram.
-                if park_deadline is None and rig.handle_input(data, now, stream) and not stream:
+                # A rig bound to a host applies only that host's commands, so the last
+                # sender of an applied command (who gets the periodic feedback) is that host.
+                if (
+                    park_deadline is None
+                    and rig.handle_input(data, now, stream, addr)
+                    and not stream
+                ):
                     last_sender = addr
-                reply = rig.reply(now)
+                reply = rig.reply(now, addr)
                 if reply:
                     link.send(reply, addr)
             if now >= next_feedback:
                 rig.advance(now)
-                reply = rig.reply(now) if last_sender is not None else b""
+                reply = rig.reply(now, last_sender) if last_sender is not None else b""
                 if reply:
                     link.send(reply, last_sender)
                 next_feedback = now + params.feedback_period_s
@@ -321,7 +348,7 @@ def serve(
         for s, h in old.items():
             signal.signal(s, h if restore_signals else signal.SIG_IGN)
         if last_sender is not None:
-            reply = rig.reply(time.monotonic())
+            reply = rig.reply(time.monotonic(), last_sender)
             if reply:
                 link.send(reply, last_sender)
         link.close()

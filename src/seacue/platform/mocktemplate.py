@@ -7,6 +7,11 @@ and a stop string, or no valid frame for ``timeout_s``, ramps the actuators to t
 lengths (PARKED), as the idle timeouts of such controllers do. It sends nothing back: these
 controllers give no feedback, which is exactly what the service must then live without.
 
+One host at a time: the frame that starts the motion binds the controller to its sender;
+until it has been PARKED for :data:`~seacue.platform.mockrig.SEQ_FORGET_PARKED_S`, datagrams
+from any other sender are dropped unread (counted ``foreign_host``). Over a serial line there
+is one sender.
+
 States (for telemetry): 0 PARKED, 1 ENGAGED, 2 PARKING.
 """
 
@@ -18,7 +23,7 @@ import logging
 import numpy as np
 
 from seacue.platform.geometry import StewartGeometry
-from seacue.platform.mockrig import ActuatorSim, MockRigParams
+from seacue.platform.mockrig import SEQ_FORGET_PARKED_S, ActuatorSim, MockRigParams
 from seacue.platform.template import TemplateCodec, TemplateDecoder
 
 __all__ = ["TemplateMockRig"]
@@ -62,6 +67,10 @@ class TemplateMockRig(ActuatorSim):
         self.out_of_stroke = 0
         self.starts = 0
         self.stops = 0
+        self.foreign_host = 0
+        self.bound = False
+        self.peer: object = None
+        self._parked_at = now
         self._t = now
         self._t0 = now
         self._last_valid = now
@@ -73,6 +82,8 @@ class TemplateMockRig(ActuatorSim):
             self.state = state
             self.transitions.append((now, state))
             self.velocity[:] = 0.0
+            if state is TemplateState.PARKED:
+                self._parked_at = now
 
     @property
     def parked(self) -> bool:
@@ -84,9 +95,25 @@ class TemplateMockRig(ActuatorSim):
         """Numeric state for telemetry."""
         return int(self.state)
 
-    def handle_input(self, data: bytes, now: float, stream: bool = False) -> bool:
-        """A datagram or a chunk of a serial stream; True if a frame was applied."""
+    def handle_input(
+        self, data: bytes, now: float, stream: bool = False, peer: object = None
+    ) -> bool:
+        """A datagram or a chunk of a serial stream from ``peer``; True if a frame was
+        applied."""
         self.advance(now)
+        if (
+            self.bound
+            and self.state is TemplateState.PARKED
+            and now - self._parked_at >= SEQ_FORGET_PARKED_S
+        ):
+            log.info("parked for %.1f s: released by %s", now - self._parked_at, self.peer)
+            self.bound = False
+            self.peer = None
+        if self.bound and peer != self.peer:
+            self.foreign_host += 1
+            if self.foreign_host == 1:
+                log.warning("dropped input from %s: the controller is bound to %s", peer, self.peer)
+            return False
         events = self.decoder.feed(data) if stream else self.decoder.feed_datagram(data)
         applied = False
         for ev in events:
@@ -107,6 +134,10 @@ class TemplateMockRig(ActuatorSim):
                 applied = True
                 if self.state is not TemplateState.ENGAGED:
                     self._set_state(TemplateState.ENGAGED, now)
+                    if not self.bound:
+                        self.bound = True
+                        self.peer = peer
+                        log.info("started by %s: bound to it", peer)
         return applied
 
     def park(self, now: float) -> None:
@@ -130,7 +161,7 @@ class TemplateMockRig(ActuatorSim):
                 self._set_state(TemplateState.PARKED, t)
             self._t = t
 
-    def reply(self, now: float) -> bytes:
+    def reply(self, now: float, peer: object = None) -> bytes:
         """Nothing: these controllers send no feedback."""
         self.advance(now)
         return b""
@@ -140,6 +171,8 @@ class TemplateMockRig(ActuatorSim):
         reasons = dict(self.decoder.rejected)
         if self.out_of_stroke:
             reasons["out_of_stroke"] = self.out_of_stroke
+        if self.foreign_host:
+            reasons["foreign_host"] = self.foreign_host
         return {
             "protocol": self.protocol,
             "final_state": self.state.name,
