@@ -2,9 +2,9 @@
 codec's stroke check on the wire values and its feedback ordering (duplicates, restarts)."""
 
 import math
-from collections import Counter
 import struct
 import zlib
+from collections import Counter
 
 import numpy as np
 import pytest
@@ -233,21 +233,21 @@ def test_v2_command_layout_byte_by_byte():
 def test_v2_and_v1_refuse_each_other_and_a_wrong_key():
     cmd = Command(5, 6, Kind.HOLD, LENGTHS)
     v1, v2 = encode_command(cmd), encode_command(cmd, KEY)
-    with pytest.raises(ProtocolError, match="^unkeyed: a v1 frame"):
+    with pytest.raises(ProtocolError, match=r"^unkeyed: a v1 frame"):
         decode_command(v1, KEY)
-    with pytest.raises(ProtocolError, match="^keyed: a v2 frame"):
+    with pytest.raises(ProtocolError, match=r"^keyed: a v2 frame"):
         decode_command(v2)
-    with pytest.raises(ProtocolError, match="^mac:"):
+    with pytest.raises(ProtocolError, match=r"^mac:"):
         decode_command(v2, OTHER_KEY)
-    with pytest.raises(ProtocolError, match="^size:"):
+    with pytest.raises(ProtocolError, match=r"^size:"):
         decode_command(v2[:59], KEY)
-    with pytest.raises(ProtocolError, match="^magic:"):
+    with pytest.raises(ProtocolError, match=r"^magic:"):
         decode_command(b"SQX2" + v2[4:], KEY)
     fb = encode_feedback(Feedback(1, 2, RigState.PARKED, Fault.NONE, 0, LENGTHS))
-    with pytest.raises(ProtocolError, match="^unkeyed:"):
+    with pytest.raises(ProtocolError, match=r"^unkeyed:"):
         decode_feedback(fb, KEY)
     # A command is not a feedback message, whatever the key.
-    with pytest.raises(ProtocolError, match="^magic:"):
+    with pytest.raises(ProtocolError, match=r"^magic:"):
         decode_feedback(v2, KEY)
     rx = CommandReceiver(KEY)
     assert rx.accept(v1) is None and rx.accept(v2) is not None
