@@ -274,6 +274,12 @@ def _add_mock_rig(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--max-duration", type=float, metavar="S", help="park and exit after this long [s]"
     )
+    p.add_argument(
+        "--key-file",
+        metavar="FILE",
+        help="shared key (native protocol only): speak v2 (HMAC-SHA256) and refuse v1; make "
+        "one with: openssl rand -hex 32 > rig.key && chmod 600 rig.key",
+    )
     p.add_argument("--json", action="store_true", help="print a JSON summary on exit")
     p.set_defaults(handler=_cmd_mock_rig)
 
@@ -284,7 +290,9 @@ def _cmd_mock_rig(args: argparse.Namespace) -> int:
     from seacue.platform.moog import MoogConfig
     from seacue.platform.rigconfig import load_rig_config
     from seacue.platform.template import TemplateConfig
+    from seacue.wire import load_key
 
+    key = load_key(args.key_file, "--key-file") if args.key_file else None
     cfg = load_rig_config(args.config)
     values = dict(cfg.mock_rig)
     if args.timeout is not None:
@@ -328,6 +336,7 @@ def _cmd_mock_rig(args: argparse.Namespace) -> int:
         serial_url=args.serial,
         telemetry=args.telemetry,
         restore_signals=False,  # the process exits next: a second signal must not kill it
+        key=key,
     )
     if args.json:
         _print_json(res)

@@ -141,3 +141,81 @@ def test_template_frames_over_a_pseudo_terminal(tmp_path):
     assert cols["z"][engaged[-1]] == pytest.approx(0.02, abs=1e-3)
     # Parked at the end: low on the stops (heave positive down).
     assert cols["z"][-1] > 0.2
+
+
+@pytest.mark.slow
+def test_keyed_native_session_against_mock_rig_process(tmp_path):
+    # seacue mock-rig --key-file: the rig speaks v2 only. A host with the key engages, runs
+    # and parks over a real UDP link; a host without it (v1) is refused and cannot read the
+    # rig's answers.
+    from seacue.platform.native import NativeCodec
+    from seacue.wire import load_key
+
+    key_file = tmp_path / "rig.key"
+    key_file.write_text(bytes(range(7, 39)).hex() + "\n")
+    key_file.chmod(0o600)
+    key = load_key(key_file)
+    args = ["--key-file", str(key_file), "--ramp-speed", "1.0", "--json"]
+    with MockRigProcess(args, capture_stdout=True) as rig:
+        codec = NativeCodec(GEOM, key=key)
+        session = RigSession(codec, GEOM, soft_start_s=0.2, feedback_timeout_s=0.5)
+        neutral = Setpoint(np.zeros(6), GEOM.home_lengths.copy())
+        with open_transport(f"udp://127.0.0.1:{rig.port}") as link:
+            # First a v1 host, before anyone engages (the rig is free).
+            plain = NativeCodec(GEOM)
+            with open_transport(f"udp://127.0.0.1:{rig.port}") as old:
+                for _ in range(5):
+                    old.send(plain.engage(neutral))
+                    time.sleep(0.01)
+                time.sleep(0.05)
+                assert [s for d in old.receive() for s in plain.decode(d)] == []
+                assert plain.rejected["keyed"] >= 5
+            t0 = time.monotonic()
+            parked_at = None
+            while time.monotonic() - t0 < 4.0:
+                now = time.monotonic() - t0
+                statuses = [s for d in link.receive() for s in codec.decode(d)]
+                if session.phase is Phase.READY:
+                    session.request_engage()
+                if session.phase is Phase.RUNNING and parked_at is None:
+                    session.request_park()
+                    parked_at = now
+                if session.phase is Phase.PARKED:
+                    break
+                link.send(session.tick(now, neutral, statuses))
+                time.sleep(0.01)
+        assert session.phase is Phase.PARKED, session.transitions
+        assert codec.accepted > 10 and codec.rejected == {} and codec.foreign == 0
+        code = rig.stop()
+    assert code == 0
+    summary = json.loads(rig.stdout)
+    assert summary["version"] == 2 and summary["final_state"] == "PARKED"
+    assert summary["rejected_by_reason"] == {"unkeyed": 5}
+    assert summary["states"] == ["PARKED", "ENGAGING", "ENGAGED", "PARKING", "PARKED"]
+
+
+def test_mock_rig_key_file_errors(tmp_path):
+    import subprocess
+    import sys
+
+    short = tmp_path / "short.key"
+    short.write_text("abcd\n")
+
+    def run(*extra):
+        return subprocess.run(
+            [sys.executable, "-m", "seacue", "mock-rig", "--port", "0", *extra],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+
+    r = run("--key-file", str(short))
+    assert r.returncode == 2 and "--key-file: the key in" in r.stderr and "2 bytes" in r.stderr
+    r = run("--key-file", str(tmp_path / "missing.key"))
+    assert r.returncode == 2 and "cannot read the key file" in r.stderr
+    good = tmp_path / "rig.key"
+    good.write_text("00" * 32)
+    good.chmod(0o600)
+    r = run("--key-file", str(good), "--protocol", "moog")
+    assert r.returncode == 2 and "native protocol v2 only" in r.stderr
+    assert "Traceback" not in r.stderr

@@ -328,3 +328,102 @@ def test_a_third_party_cannot_take_over_an_engaged_rig():
     # half leaves room for replies still queued when the socket closed under load)
     assert all(fb.seq <= seq and fb.seq > 1000 for fb in intruder_fb)
     assert all(fb.faults & Fault.REJECTED_PACKET for fb in intruder_fb)
+
+
+@pytest.mark.slow
+def test_a_second_host_on_an_engaged_rig_sees_that_another_host_commands_it():
+    # Two host sessions, each on its own UDP socket, against one mock rig process: A engages
+    # and runs; B starts 1 s later. B's commands must not move the rig, and B's statuses
+    # must say that another host commands it.
+    from seacue.platform.codec import Phase, RigSession, Setpoint
+    from seacue.platform.native import NativeCodec
+    from seacue.platform.transport import UdpTransport
+
+    neutral = Setpoint(np.zeros(6), GEOM.home_lengths.copy())
+    with MockRigProcess(["--ramp-speed", "1.0", "--json"], capture_stdout=True) as rig:
+        hosts = {}
+        for name in ("A", "B"):
+            codec = NativeCodec(GEOM)
+            session = RigSession(codec, GEOM, soft_start_s=0.2, feedback_timeout_s=0.5)
+            hosts[name] = (codec, session, UdpTransport(("127.0.0.1", rig.port)), [])
+        t0 = time.monotonic()
+        try:
+            while (now := time.monotonic() - t0) < 2.5:
+                for name, (codec, session, link, seen) in hosts.items():
+                    if name == "B" and now < 1.0:
+                        continue
+                    statuses = [s for d in link.receive() for s in codec.decode(d)]
+                    seen += statuses
+                    if session.phase is Phase.READY:
+                        session.request_engage()
+                    link.send(session.tick(now, neutral, statuses))
+                time.sleep(0.01)
+        finally:
+            for _, _, link, _ in hosts.values():
+                link.close()
+        code = rig.stop()
+    assert code == 0
+    codec_a, session_a, _, seen_a = hosts["A"]
+    codec_b, _, link_b, seen_b = hosts["B"]
+    assert codec_b.foreign == len(seen_b)
+    summary = json.loads(rig.stdout)
+    assert session_a.phase is Phase.RUNNING and session_a.error is None
+    assert not any(s.foreign for s in seen_a) and codec_a.foreign == 0
+    # Every one of B's datagrams was rejected by the rig, and B's statuses (A's seq, the rig
+    # ENGAGED) are all foreign.
+    assert summary["rejected_by_reason"] == {"foreign_host": link_b.sent}
+    assert summary["accepted"] == hosts["A"][2].sent
+    assert codec_a.sent_seq(summary["last_seq"])
+    assert seen_b and all(s.foreign for s in seen_b)
+
+
+def test_binding_to_the_engaging_host_and_release_after_a_second_parked():
+    # Two NativeCodecs (two hosts, "A" and "B") against one MockRig, in simulated time.
+    from seacue.platform.codec import Setpoint
+    from seacue.platform.native import NativeCodec
+
+    rig = MockRig(GEOM, MockRigParams(timeout_s=0.2, ramp_speed=1.0), 0.0)
+    codecs = {"A": NativeCodec(GEOM), "B": NativeCodec(GEOM)}
+    sp = Setpoint(np.zeros(6), GEOM.home_lengths.copy())
+
+    def send(peer, t, word="motion"):
+        applied = rig.handle(getattr(codecs[peer], word)(sp), t, peer)
+        (st,) = codecs[peer].decode(rig.reply(t, peer))
+        return applied, st
+
+    t = 1.5  # parked since 0, never commanded: free
+    for _ in range(50):
+        applied, st = send("A", t)
+        t += 0.01
+    assert applied is not None and rig.bound and rig.peer == "A"
+    assert rig.state is RigState.ENGAGED and not st.foreign
+    # B is rejected unread and told so (bit 8, A's seq: foreign); A's feedback does not get
+    # B's bit 8, but its rejected count includes B's datagram.
+    applied, st_b = send("B", t)
+    assert applied is None and st_b.foreign and st_b.fault_bits & Fault.REJECTED_PACKET
+    assert st_b.seq == codecs["A"].seq
+    applied, st_a = send("A", t + 0.01)
+    assert applied is not None and not st_a.foreign and not st_a.fault_bits
+    assert rig.receiver.rejected == {"foreign_host": 1}
+    assert rig.feedback(t + 0.01, "A").rejected == 1
+    # B's datagrams do not feed the watchdog: A falls silent, B keeps sending, the rig parks
+    # with the timeout fault 0.2 s after A's last command.
+    t += 0.01
+    last_a = t
+    while t < last_a + 0.3:
+        t += 0.01
+        send("B", t)
+    assert rig.state is RigState.PARKING and rig.feedback(t, "A").faults & Fault.COMMAND_TIMEOUT
+    rig.advance(t + 1.0)
+    parked_at = rig.transitions[-1][0]
+    assert rig.state is RigState.PARKED and parked_at < t + 1.0
+    # Parked, but for less than a second: still bound to A.
+    applied, _ = send("B", parked_at + 0.9)
+    assert applied is None and rig.bound
+    # A second after parking the rig is free: B's engage binds it to B, and A, whose command
+    # was applied before, now sees a seq it never sent.
+    applied, st_b = send("B", parked_at + 1.0)
+    assert applied is not None and rig.peer == "B" and not st_b.foreign
+    assert rig.state is RigState.ENGAGING
+    applied, st_a = send("A", parked_at + 1.01)
+    assert applied is None and st_a.foreign and codecs["A"].foreign == 1
