@@ -224,6 +224,11 @@ def test_v2_command_layout_byte_by_byte():
     # The MAC: the first 16 bytes of HMAC-SHA256 over bytes 0..43 (computed here directly).
     assert data[44:60] == hmac.new(KEY, data[:44], hashlib.sha256).digest()[:16]
     assert decode_command(data, KEY) == cmd
+    # The test vector of docs/protocol.md.
+    assert data.hex() == (
+        "53514332040302018877665544332211010000000000803f0000a03f0000603f"
+        "0000c03f0000003f0000903fe0c46cc4e2f6e730d5dfea981ec43641"
+    )
     fb = Feedback(9, 42, RigState.ENGAGED, Fault.REJECTED_PACKET, 3, LENGTHS)
     raw = encode_feedback(fb, KEY)
     assert len(raw) == 60 and raw[0:4] == b"SQF2" and raw[4:44] == encode_feedback(fb)[4:44]
