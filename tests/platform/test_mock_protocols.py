@@ -219,3 +219,57 @@ def test_mock_rig_key_file_errors(tmp_path):
     r = run("--key-file", str(good), "--protocol", "moog")
     assert r.returncode == 2 and "native protocol v2 only" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_moog_and_template_mock_rigs_obey_the_host_that_engaged_them():
+    from seacue.platform.mockmoog import MoogMockRig
+    from seacue.platform.mockrig import MockRigParams
+    from seacue.platform.mocktemplate import TemplateMockRig
+    from seacue.platform.moog import MCW, MoogState, encode_frame
+
+    params = MockRigParams(power_up_s=0.0, ramp_speed=1.0, timeout_s=0.2)
+    cfg = MoogConfig()
+    codec = MoogCodec(cfg, GEOM)
+    neutral = Setpoint(np.zeros(6), GEOM.home_lengths.copy())
+    mbc = MoogMockRig(GEOM, params, cfg, 0.0)
+    t = 0.01
+    assert mbc.handle_input(codec.connect(neutral), t, peer="A")
+    # Before anyone engages, the MBC is free: B's mode word is taken as anyone's would be.
+    assert mbc.handle_input(codec.connect(neutral), t, peer="B") and not mbc.bound
+    while mbc.state is not MoogState.ENGAGED and t < 2.0:
+        t += 0.01
+        mbc.handle_input(codec.engage(neutral), t, peer="A")
+    assert mbc.state is MoogState.ENGAGED and mbc.bound and mbc.peer == "A"
+    # B's frames, however valid, are rejected unread: no motion, no watchdog, no fault.
+    moved = Setpoint.from_pose(GEOM, [0.0, 0.0, 0.0, 0.1, 0.0, 0.0])
+    target = mbc.target.copy()
+    assert not mbc.handle_input(codec.motion(moved), t, peer="B")
+    assert not mbc.handle_input(encode_frame(MCW.PARK, (0.0,) * 6), t, peer="B")
+    assert np.array_equal(mbc.target, target) and mbc.state is MoogState.ENGAGED
+    for _ in range(30):  # A silent, B streaming: the watchdog still trips after 0.2 s
+        t += 0.01
+        mbc.handle_input(codec.motion(moved), t, peer="B")
+    assert mbc.state is MoogState.FAULT2 and mbc.rejected["foreign_host"] == 32
+    assert mbc.summary()["rejected_by_reason"] == {"foreign_host": 32}
+    # Settled on the park lengths (0.19 m at 1 m/s), A resets; once the MBC has been at rest
+    # for a second it is free for B.
+    t += 1.0
+    assert mbc.handle_input(encode_frame(MCW.RESET, (0.0,) * 6), t, peer="A")
+    assert mbc.state is MoogState.IDLE and mbc.parked and mbc.bound
+    assert not mbc.handle_input(codec.engage(neutral), t + 0.99, peer="B")
+    assert mbc.handle_input(codec.engage(neutral), t + 1.0, peer="B") and mbc.peer == "B"
+    assert mbc.state is MoogState.STANDBY
+
+    tcodec = TemplateCodec(TemplateConfig(), GEOM.stroke, geometry=GEOM)
+    ctl = TemplateMockRig(GEOM, params, tcodec, 0.0)
+    assert ctl.handle_input(tcodec.motion(neutral), 0.1, peer="A") and ctl.peer == "A"
+    high = Setpoint.from_pose(GEOM, [0.0, 0.0, -0.05, 0.0, 0.0, 0.0])
+    assert not ctl.handle_input(tcodec.motion(high), 0.11, peer="B")
+    assert not ctl.handle_input(tcodec.park(high), 0.12, peer="B")  # nor stop it
+    assert ctl.summary()["rejected_by_reason"] == {"foreign_host": 2} and ctl.stops == 0
+    # A stops; parked for a second, the controller is free.
+    ctl.park(0.2)
+    ctl.advance(1.0)
+    assert not ctl.handle_input(tcodec.motion(high), 1.0, peer="B")
+    assert ctl.handle_input(tcodec.motion(high), ctl.transitions[-1][0] + 1.0, peer="B")
+    assert ctl.peer == "B"

@@ -324,8 +324,10 @@ def test_a_third_party_cannot_take_over_an_engaged_rig():
     # after 1 s on a fixed target); the intruder is answered, with the host's seq, bit 8 set.
     assert host_fb[-1].seq == seq and host_fb[-1].state is RigState.ENGAGED
     np.testing.assert_allclose(host_fb[-1].lengths, HOME, atol=1e-4)
-    assert len(intruder_fb) >= sent_by_intruder // 2  # answered (loopback loses nothing;
-    # half leaves room for replies still queued when the socket closed under load)
+    # Answered once per datagram and no more: no unsolicited feedback goes to the intruder.
+    # (Loopback loses nothing; half leaves room for replies still queued when the socket
+    # closed under load.)
+    assert sent_by_intruder // 2 <= len(intruder_fb) <= sent_by_intruder
     assert all(fb.seq <= seq and fb.seq > 1000 for fb in intruder_fb)
     assert all(fb.faults & Fault.REJECTED_PACKET for fb in intruder_fb)
 
