@@ -263,8 +263,9 @@ class ServiceRunner:
             self._last_status = self._statuses[-1]
         elif self.codec.has_feedback and self.sent:
             self.stats.feedback_missing_ticks += 1
+        ours = getattr(self.codec, "sent_seq", None)  # native: gaps only between our seqs
         for st in self._statuses:
-            if st.seq is not None:
+            if st.seq is not None and (ours is None or ours(st.seq)):
                 if self._fb_seq is not None:
                     jump = (st.seq - self._fb_seq) & 0xFFFFFFFF
                     if 1 < jump < 0x80000000:
