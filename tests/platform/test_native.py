@@ -292,6 +292,8 @@ def test_keyed_codec_speaks_v2_only():
     assert unkeyed.decode(encode_feedback(fb, KEY)) == [] and unkeyed.rejected == {"keyed": 1}
     with pytest.raises(ProtocolError, match="key must be bytes"):
         NativeCodec(key="secret")
+    with pytest.raises(ProtocolError, match="at least 16 bytes, got 15"):
+        NativeCodec(key=bytes(15))
 
 
 def test_v2_stream_decoder():

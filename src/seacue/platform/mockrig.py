@@ -192,8 +192,8 @@ class MockRig(ActuatorSim):
         key: bytes | None = None,
     ) -> None:
         super().__init__(geometry, params)
-        self.key = None if key is None else bytes(key)
-        self.receiver = CommandReceiver(self.key)
+        self.receiver = CommandReceiver(key)
+        self.key = self.receiver.key
         self.bound = False
         self.peer: object = None
         self.state = RigState.PARKED

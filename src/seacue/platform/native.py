@@ -65,7 +65,7 @@ from seacue.platform.codec import (
     reason_of,
 )
 from seacue.platform.geometry import StewartGeometry
-from seacue.wire import MAC_SIZE, check_frame, check_mac_frame, mac16, seq_newer
+from seacue.wire import MAC_SIZE, MIN_KEY_BYTES, check_frame, check_mac_frame, mac16, seq_newer
 
 __all__ = [
     "COMMAND_MAGIC",
@@ -111,6 +111,17 @@ _MAGIC = {
     ("feedback", False): FEEDBACK_MAGIC,
     ("feedback", True): FEEDBACK_MAGIC_V2,
 }
+
+
+def _key(key: bytes | None) -> bytes | None:
+    """``key`` as bytes (None stays None); refuses a non-bytes or too short key."""
+    if key is None:
+        return None
+    if not isinstance(key, bytes | bytearray):
+        raise ProtocolError(f"key must be bytes, got {type(key).__name__}")
+    if len(key) < MIN_KEY_BYTES:
+        raise ProtocolError(f"key must have at least {MIN_KEY_BYTES} bytes, got {len(key)}")
+    return bytes(key)
 
 
 def message_size(key: bytes | None = None) -> int:
@@ -301,7 +312,7 @@ class CommandReceiver:
     """
 
     def __init__(self, key: bytes | None = None) -> None:
-        self.key = key
+        self.key = _key(key)
         self.last_seq: int | None = None
         self.rejected: Counter[str] = Counter()
         self.accepted = 0
@@ -425,9 +436,7 @@ class NativeCodec:
                 raise ProtocolError(f"stroke must satisfy 0 < l_min < l_max, got {stroke}")
             stroke = (lo, hi)
         self.stroke = stroke
-        if key is not None and not isinstance(key, bytes | bytearray):
-            raise ProtocolError(f"key must be bytes, got {type(key).__name__}")
-        self.key = None if key is None else bytes(key)
+        self.key = _key(key)
         self.seq = secrets.randbits(32)
         self._first_seq = (self.seq + 1) & 0xFFFFFFFF
         self._n_sent = 0
@@ -588,7 +597,7 @@ class NativeStreamDecoder:
         what = "command" if magic in (COMMAND_MAGIC, COMMAND_MAGIC_V2) else "feedback"
         if magic not in (_MAGIC[what, False], _MAGIC[what, True]):
             raise ProtocolError(f"unknown native magic {magic!r}")
-        self.key = None if key is None else bytes(key)
+        self.key = _key(key)
         self.magic = _MAGIC[what, self.key is not None]
         self._other = _MAGIC[what, self.key is None]
         self._other_reason = "unkeyed" if self.key is not None else "keyed"
