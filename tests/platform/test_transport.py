@@ -128,7 +128,8 @@ def test_native_stream_decoder_resyncs_on_magic_and_crc():
 
 
 @pytest.mark.slow
-def test_native_mock_rig_over_a_pseudo_terminal():
+@pytest.mark.parametrize("keyed", [False, True], ids=["v1", "v2"])
+def test_native_mock_rig_over_a_pseudo_terminal(keyed, tmp_path):
     import json
 
     from seacue.platform import StewartGeometry
@@ -144,23 +145,29 @@ def test_native_mock_rig_over_a_pseudo_terminal():
     )
 
     home = tuple(StewartGeometry.default().home_lengths.tolist())
+    key, extra = None, []
+    if keyed:
+        key = bytes(range(100, 132))
+        (tmp_path / "rig.key").write_bytes(key)  # raw bytes (not hex) are a key too
+        (tmp_path / "rig.key").chmod(0o600)
+        extra = ["--key-file", str(tmp_path / "rig.key")]
     master, slave = os.openpty()
     os.set_blocking(master, False)
-    feedback = NativeStreamDecoder(FEEDBACK_MAGIC)
+    feedback = NativeStreamDecoder(FEEDBACK_MAGIC, key=key)
     states = []
     try:
         url = f"serial://{os.ttyname(slave)}?baud=115200"
         with MockRigProcess(
-            ["--serial", url, "--ramp-speed", "1.0", "--json"], capture_stdout=True
+            ["--serial", url, "--ramp-speed", "1.0", "--json", *extra], capture_stdout=True
         ) as rig:
             for seq in range(1, 101):
-                os.write(master, encode_command(Command(seq, seq, Kind.LENGTHS, home)))
+                os.write(master, encode_command(Command(seq, seq, Kind.LENGTHS, home), key))
                 time.sleep(0.01)
                 try:
                     chunk = os.read(master, 4096)
                 except BlockingIOError:
                     chunk = b""
-                states += [decode_feedback(m).state for m in feedback.feed(chunk)]
+                states += [decode_feedback(m, key).state for m in feedback.feed(chunk)]
             code = rig.stop()
     finally:
         os.close(master)
@@ -168,7 +175,8 @@ def test_native_mock_rig_over_a_pseudo_terminal():
     assert code == 0
     s = json.loads(rig.stdout)
     assert s["accepted"] == 100 and s["final_state"] == "PARKED" and "serial" in s
-    assert RigState.ENGAGED in states and feedback.rejected["crc"] == 0
+    assert RigState.ENGAGED in states and feedback.dropped == 0
+    assert s["version"] == (2 if keyed else 1)
     assert len(states) > 50
 
 
