@@ -224,8 +224,8 @@ def _add_mock_rig(sub: argparse._SubParsersAction) -> None:
         description="Listens for commands over UDP (or a serial port), simulates six actuators "
         "(stroke, velocity and acceleration limits, servo lag) and the protocol's state machine "
         "and faults, and answers with feedback after every datagram and periodically to the "
-        "last sender (template controllers answer nothing). SIGINT/SIGTERM park the rig and "
-        "exit 0.",
+        "host that engaged it, whose commands alone it applies until it has been parked for "
+        "1 s (template controllers answer nothing). SIGINT/SIGTERM park the rig and exit 0.",
     )
     p.add_argument("--host", default="127.0.0.1", help="address to listen on")
     p.add_argument("--port", type=int, default=7701, help="UDP port (0 = any free port)")
