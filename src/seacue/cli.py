@@ -224,8 +224,8 @@ def _add_mock_rig(sub: argparse._SubParsersAction) -> None:
         description="Listens for commands over UDP (or a serial port), simulates six actuators "
         "(stroke, velocity and acceleration limits, servo lag) and the protocol's state machine "
         "and faults, and answers with feedback after every datagram and periodically to the "
-        "last sender (template controllers answer nothing). SIGINT/SIGTERM park the rig and "
-        "exit 0.",
+        "host that engaged it, whose commands alone it applies until it has been parked for "
+        "1 s (template controllers answer nothing). SIGINT/SIGTERM park the rig and exit 0.",
     )
     p.add_argument("--host", default="127.0.0.1", help="address to listen on")
     p.add_argument("--port", type=int, default=7701, help="UDP port (0 = any free port)")
@@ -274,6 +274,12 @@ def _add_mock_rig(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--max-duration", type=float, metavar="S", help="park and exit after this long [s]"
     )
+    p.add_argument(
+        "--key-file",
+        metavar="FILE",
+        help="shared key (native protocol only): speak v2 (HMAC-SHA256) and refuse v1; make "
+        "one with: openssl rand -hex 32 > rig.key && chmod 600 rig.key",
+    )
     p.add_argument("--json", action="store_true", help="print a JSON summary on exit")
     p.set_defaults(handler=_cmd_mock_rig)
 
@@ -284,7 +290,9 @@ def _cmd_mock_rig(args: argparse.Namespace) -> int:
     from seacue.platform.moog import MoogConfig
     from seacue.platform.rigconfig import load_rig_config
     from seacue.platform.template import TemplateConfig
+    from seacue.wire import load_key
 
+    key = load_key(args.key_file, "--key-file") if args.key_file else None
     cfg = load_rig_config(args.config)
     values = dict(cfg.mock_rig)
     if args.timeout is not None:
@@ -328,6 +336,7 @@ def _cmd_mock_rig(args: argparse.Namespace) -> int:
         serial_url=args.serial,
         telemetry=args.telemetry,
         restore_signals=False,  # the process exits next: a second signal must not kill it
+        key=key,
     )
     if args.json:
         _print_json(res)
