@@ -366,8 +366,11 @@ def test_a_second_host_on_an_engaged_rig_sees_that_another_host_commands_it():
         code = rig.stop()
     assert code == 0
     codec_a, session_a, _, seen_a = hosts["A"]
-    codec_b, _, link_b, seen_b = hosts["B"]
+    codec_b, session_b, link_b, seen_b = hosts["B"]
     assert codec_b.foreign == len(seen_b)
+    # B's session latches the fault at its first status and never engages.
+    assert session_b.phase is Phase.FAULT and "another host" in session_b.error
+    assert Phase.RUNNING not in [p for _, p in session_b.transitions]
     summary = json.loads(rig.stdout)
     assert session_a.phase is Phase.RUNNING and session_a.error is None
     assert not any(s.foreign for s in seen_a) and codec_a.foreign == 0

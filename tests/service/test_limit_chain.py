@@ -414,3 +414,24 @@ def test_jog_refuses_amplitudes_outside_the_workspace_and_moves_one_actuator():
     want = GEOM.home_lengths.copy()
     want[2] += 0.02
     np.testing.assert_allclose(lengths, want, atol=1e-9)  # (Newton FK tolerance)
+
+
+def test_link_key_file_selects_native_protocol_v2(tmp_path):
+    from seacue.platform.mockrig import MockRig
+    from seacue.wire import load_key
+
+    key_file = tmp_path / "rig.key"
+    key_file.write_text("00112233445566778899aabbccddeeff" * 2 + "\n")
+    key_file.chmod(0o600)
+    base = ServiceConfig()
+    cfg = replace(
+        base,
+        link=replace(base.link, key_file=str(key_file)),
+        engage=replace(base.engage, soft_start_s=0.5),
+    )
+    rig = MockRig(GEOM, MockRigParams(ramp_speed=1.0), 0.0, key=load_key(key_file))
+    link = FrontEndLink(rig)
+    runner = _run(cfg, link, RollSource(math.radians(5.0), 6.0), 4.0)
+    assert runner.codec.version == 2
+    assert all(data[:4] == b"SQC2" and len(data) == 60 for _, data in link.frames)
+    assert runner.session.phase.value == "running" and rig.receiver.rejected_total == 0

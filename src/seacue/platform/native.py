@@ -515,7 +515,7 @@ class NativeCodec:
 
     def wire_values(self, data: bytes) -> tuple[np.ndarray, None]:
         """The lengths [m] the rig reads from the command ``data``, and no pose."""
-        return np.array(decode_command(data).lengths), None
+        return np.array(decode_command(data, self.key).lengths), None
 
     def _in_order(self, fb: Feedback) -> bool:
         last = self._last_fb
