@@ -435,3 +435,25 @@ def test_link_key_file_selects_native_protocol_v2(tmp_path):
     assert runner.codec.version == 2
     assert all(data[:4] == b"SQC2" and len(data) == 60 for _, data in link.frames)
     assert runner.session.phase.value == "running" and rig.receiver.rejected_total == 0
+
+
+class ChunkedSerialLink(FrontEndLink):
+    """A serial line to the native mock rig: the feedback arrives as a byte stream cut into
+    7-byte pieces (a serial port returns whatever bytes have arrived)."""
+
+    def receive(self, max_messages=64):
+        stream = b"".join(super().receive())
+        return [stream[i : i + 7] for i in range(0, len(stream), 7)]
+
+
+def test_native_feedback_over_a_serial_byte_stream_is_framed():
+    base = ServiceConfig()
+    cfg = replace(
+        base,
+        link=replace(base.link, url="serial:///dev/ttyUSB0?baud=115200"),
+        engage=replace(base.engage, soft_start_s=0.5),
+    )
+    rig = make_mock_rig("native", GEOM, MockRigParams(ramp_speed=1.0), 0.0)
+    runner = _run(cfg, ChunkedSerialLink(rig), RollSource(math.radians(5.0), 6.0), 4.0)
+    assert runner.session.phase.value == "running", runner.session.error
+    assert runner.codec.accepted > 300 and dict(runner.codec.rejected) == {}

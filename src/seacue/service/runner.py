@@ -278,6 +278,12 @@ class ServiceRunner:
             link = open_transport(cfg.link.url)
             transport = ThreadedSender(link) if cfg.send_thread else link
         self.transport = transport
+        # Native feedback over a serial line arrives as a byte stream, not datagrams.
+        self._framer: Any = None
+        if cfg.link.protocol == "native" and cfg.link.url.startswith(("serial:", "loop:")):
+            from seacue.platform.native import FEEDBACK_MAGIC, NativeStreamDecoder
+
+            self._framer = NativeStreamDecoder(FEEDBACK_MAGIC, getattr(self.codec, "key", None))
         self.status_cb = status
         self.keys = keys
         cap = round(3600.0 * cfg.rate_hz)
@@ -351,7 +357,11 @@ class ServiceRunner:
     def _read_inputs(self, now: float, mono: float) -> None:
         self._statuses = []
         for data in self.transport.receive():
-            self._statuses.extend(self.codec.decode(data))
+            if self._framer is None:
+                self._statuses.extend(self.codec.decode(data))
+            else:  # a byte stream (serial): find the messages in it first
+                for msg in self._framer.feed(data):
+                    self._statuses.extend(self.codec.decode(msg))
         if self._statuses:
             self._last_status = self._statuses[-1]
             self._last_status_t = now
