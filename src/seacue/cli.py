@@ -25,6 +25,10 @@ log = logging.getLogger("seacue")
 
 Handler = Callable[[argparse.Namespace], int]
 
+#: The washout presets (the keys of seacue.cueing.presets.CLASSICAL_PRESETS, spelt out here so
+#: that building the parser does not import numpy).
+WASHOUT_PRESETS = ("ship", "ship-classical", "flight")
+
 
 def _print_json(obj: Any) -> None:
     sys.stdout.write(json.dumps(obj, indent=2, sort_keys=False, default=_json_default) + "\n")
@@ -131,6 +135,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     cfg = load_config(args.config) if args.config else ServiceConfig()
     cfg = cfg.with_overrides(args.source, args.rig, args.duration, args.telemetry)
+    if not _preflight(cfg):
+        return 2
 
     def status(line: str) -> None:
         sys.stderr.write(line + "\n")
@@ -156,6 +162,23 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return int(res["exit_code"])
 
 
+def _preflight(cfg: Any) -> bool:
+    """The checks of ``seacue config check`` before a run: an error in what the run opens at
+    start (files, ports, codec) is printed and stops it (False); the other findings are
+    logged as warnings (the real-time path handles what they warn of safely)."""
+    from seacue.service.checks import cross_checks, open_checks
+
+    found = open_checks(cfg)
+    errors = [f for f in found if f.level == "error"]
+    for f in errors:
+        print(f"seacue run: error: {f.message} [{', '.join(f.keys)}]", file=sys.stderr)
+    if errors:
+        return False
+    for f in found + cross_checks(cfg):
+        log.warning("config check: %s", f)
+    return True
+
+
 def _add_config(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "config",
@@ -173,11 +196,22 @@ def _add_config(sub: argparse._SubParsersAction) -> None:
     ex.set_defaults(handler=_cmd_config_example)
     ck = cs.add_parser(
         "check",
-        help="validate a config file",
-        description="Validates a service config; errors name the file, key, "
-        "value and the allowed range.",
+        help="validate a config file and everything the run will open",
+        description="Validates a service config: keys and ranges (errors name the file, key, "
+        "value and the allowed range), then every file and port the run opens (replay and its "
+        "format, telemetry file, key files, motion-input port, serial device) and how the "
+        "tables fit together (codec envelopes and value ranges against the workspace and the "
+        "washout limits, park timeout against the park ramp, [rig] limits against the rig's "
+        "own with --rig-config, and for protocol moog against the 6DOF2000E figures). "
+        "Exit status: 0 no errors (warnings are printed), 2 errors.",
     )
     ck.add_argument("file", metavar="FILE")
+    ck.add_argument(
+        "--rig-config",
+        metavar="RIGFILE",
+        help="the rig's own config (a seacue mock-rig --config file): compare its [rig], "
+        "[mock_rig] and protocol tables with the service's",
+    )
     ck.add_argument("--json", action="store_true", help="print one JSON object")
     ck.set_defaults(handler=_cmd_config_check)
 
@@ -190,12 +224,33 @@ def _cmd_config_example(args: argparse.Namespace) -> int:
 
 
 def _cmd_config_check(args: argparse.Namespace) -> int:
+    from seacue.errors import ConfigError
+    from seacue.platform.rigconfig import load_rig_config
+    from seacue.service.checks import check_config
     from seacue.service.config import load_config
 
-    cfg = load_config(args.file)
+    try:
+        cfg = load_config(args.file)
+        rig = load_rig_config(args.rig_config) if args.rig_config else None
+    except ConfigError as exc:
+        if not args.json:
+            raise
+        _print_json(
+            {
+                "file": args.file,
+                "valid": False,
+                "errors": [{"level": "error", "keys": [], "message": str(exc)}],
+                "warnings": [],
+            }
+        )
+        print(f"seacue config: error: {exc}", file=sys.stderr)
+        return 2
+    found = check_config(cfg, rig, str(args.rig_config))
+    errors = [f for f in found if f.level == "error"]
+    warnings_ = [f for f in found if f.level != "error"]
     res = {
         "file": args.file,
-        "valid": True,
+        "valid": not errors,
         "rate_hz": cfg.rate_hz,
         "source": cfg.source.kind,
         "washout_attitude_channel": cfg.washout.attitude_channel,
@@ -203,15 +258,23 @@ def _cmd_config_check(args: argparse.Namespace) -> int:
         "rig_url": cfg.link.url,
         "stroke_m": list(cfg.geometry.stroke),
         "telemetry": cfg.telemetry.file,
+        "rig_config": args.rig_config,
+        "errors": [f.as_dict() for f in errors],
+        "warnings": [f.as_dict() for f in warnings_],
     }
     if args.json:
         _print_json(res)
     else:
+        for f in found:
+            print(f"{args.file}: {f}", file=sys.stderr if f.level == "error" else sys.stdout)
+        state = "valid" if not errors else f"{len(errors)} error(s)"
+        if warnings_:
+            state += f", {len(warnings_)} warning(s)"
         print(
-            f"{args.file}: valid ({cfg.source.kind} source at {cfg.rate_hz:g} Hz, "
+            f"{args.file}: {state} ({cfg.source.kind} source at {cfg.rate_hz:g} Hz, "
             f"{cfg.link.protocol} rig at {cfg.link.url})"
         )
-    return 0
+    return 2 if errors else 0
 
 
 # --- mock-rig ---------------------------------------------------------------------------------
@@ -224,20 +287,28 @@ def _add_mock_rig(sub: argparse._SubParsersAction) -> None:
         description="Listens for commands over UDP (or a serial port), simulates six actuators "
         "(stroke, velocity and acceleration limits, servo lag) and the protocol's state machine "
         "and faults, and answers with feedback after every datagram and periodically to the "
-        "last sender (template controllers answer nothing). SIGINT/SIGTERM park the rig and "
-        "exit 0.",
+        "last sender (template controllers answer nothing). Prints where it listens on "
+        "stderr. SIGINT/SIGTERM park the rig and exit 0.",
     )
-    p.add_argument("--host", default="127.0.0.1", help="address to listen on")
-    p.add_argument("--port", type=int, default=7701, help="UDP port (0 = any free port)")
+    p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
     p.add_argument(
-        "--config", metavar="FILE", help="TOML with [rig], [mock_rig], [moog], [template] tables"
+        "--port",
+        type=int,
+        default=7701,
+        help="UDP port (default 7701, where the example service config sends; 0 = any free port)",
+    )
+    p.add_argument(
+        "--config",
+        metavar="FILE",
+        help="TOML with [rig], [mock_rig], [moog], [template] tables: a rig file or the "
+        "service config itself (its other tables are checked and not used)",
     )
     p.add_argument("--port-file", metavar="FILE", help="write the bound port here once ready")
     p.add_argument(
         "--protocol",
         choices=("native", "moog", "template"),
-        default="native",
-        help="what the rig speaks (default native)",
+        help="what the rig speaks (default native, or link.protocol when --config is a "
+        "service config)",
     )
     p.add_argument(
         "--serial",
@@ -284,14 +355,26 @@ def _cmd_mock_rig(args: argparse.Namespace) -> int:
     from seacue.platform.moog import MoogConfig
     from seacue.platform.rigconfig import load_rig_config
     from seacue.platform.template import TemplateConfig
+    from seacue.platform.transport import parse_url
 
     cfg = load_rig_config(args.config)
+    host, port = "127.0.0.1", 7701
+    if cfg.link_url is not None and args.serial is None:
+        spec = parse_url(cfg.link_url)
+        if spec["kind"] == "udp":
+            host, port = spec["remote"]
+    host = args.host if args.host is not None else host
+    port = args.port if args.port is not None else port
+    protocol = args.protocol or cfg.protocol or "native"
     values = dict(cfg.mock_rig)
     if args.timeout is not None:
         values["timeout_s"] = args.timeout
     if args.ramp_speed is not None:
         values["ramp_speed"] = args.ramp_speed
-    params = MockRigParams(**values)
+    try:
+        params = MockRigParams(**values)
+    except SeacueError as exc:
+        raise SeacueError(f"{exc} (--timeout, --ramp-speed or [mock_rig] of --config)") from None
     template = cfg.template
     overrides = {
         k: v
@@ -318,11 +401,11 @@ def _cmd_mock_rig(args: argparse.Namespace) -> int:
     res = serve(
         cfg.geometry,
         params,
-        args.host,
-        args.port,
+        host,
+        port,
         args.port_file,
         args.max_duration,
-        protocol=args.protocol,
+        protocol=protocol,
         moog=moog,
         template=template,
         serial_url=args.serial,
@@ -433,6 +516,7 @@ def _add_washout(sub: argparse._SubParsersAction) -> None:
     q.add_argument(
         "--preset",
         default=None,
+        choices=WASHOUT_PRESETS,
         help="preset when no FILE is given: ship (default), ship-classical, flight",
     )
     q.add_argument(
@@ -505,7 +589,11 @@ def _add_rig(sub: argparse._SubParsersAction) -> None:
         "(bisection per DOF and sign) and the condition number of the length Jacobian at "
         "neutral, for the default rig or the [rig] table of --config.",
     )
-    info.add_argument("--config", metavar="FILE", help="TOML with a [rig] table")
+    info.add_argument(
+        "--config",
+        metavar="FILE",
+        help="TOML with a [rig] table: a rig file or the service config itself",
+    )
     info.add_argument("--json", action="store_true", help="print one JSON object")
     info.set_defaults(handler=_cmd_rig_info)
 
@@ -552,22 +640,36 @@ def _add_ship(sub: argparse._SubParsersAction) -> None:
         "turning",
         parents=[common],
         help="turning circle: advance, transfer, tactical and steady diameter, heel",
-        description="Turning circle from a straight course at the service speed and rate.",
+        description="Turning circle from a straight course at the service speed and rate, with "
+        "the 4-DOF model (surge, sway, yaw, roll) unless --dof 3.",
     )
     t.add_argument("--rudder-deg", type=float, required=True, metavar="D", help="+ = starboard")
     t.add_argument("--dt", type=float, metavar="S", help="step [s] (default L / U0 / 60)")
-    t.add_argument("--dof", type=int, choices=(3, 4), default=4, help="3 or 4 (with roll)")
+    t.add_argument(
+        "--dof",
+        type=int,
+        choices=(3, 4),
+        default=4,
+        help="model: 3 (surge, sway, yaw) or 4 (with roll; the default)",
+    )
     t.set_defaults(handler=_cmd_ship_turning)
     z = ssub.add_parser(
         "zigzag",
         parents=[common],
         help="zig-zag A/R: overshoot angles and their times",
-        description="Zig-zag manoeuvre, first to starboard, rudder reversed at +-A deg heading.",
+        description="Zig-zag manoeuvre, first to starboard, rudder reversed at +-A deg heading, "
+        "with the 4-DOF model (surge, sway, yaw, roll) unless --dof 3.",
     )
     z.add_argument("--angle-deg", type=float, required=True, metavar="A", help="heading change")
     z.add_argument("--rudder-deg", type=float, metavar="R", help="rudder angle (default A)")
     z.add_argument("--dt", type=float, metavar="S", help="step [s] (default L / U0 / 60)")
-    z.add_argument("--dof", type=int, choices=(3, 4), default=4, help="3 or 4 (with roll)")
+    z.add_argument(
+        "--dof",
+        type=int,
+        choices=(3, 4),
+        default=4,
+        help="model: 3 (surge, sway, yaw) or 4 (with roll; the default)",
+    )
     z.set_defaults(handler=_cmd_ship_zigzag)
     s = ssub.add_parser(
         "simulate",
@@ -591,11 +693,13 @@ def _cmd_ship_turning(args: argparse.Namespace) -> int:
     from seacue.ship.report import turning_report
 
     res = turning_report(args.ship, args.rudder_deg, args.dt, args.dof)
+    res.setdefault("dof", args.dof)
     if args.json:
         _print_json(res)
     else:
         print(
-            f"seacue ship turning: {res['ship']}, rudder {res['rudder_deg']:g} deg: advance "
+            f"seacue ship turning: {res['ship']} ({res['dof']}-DOF), rudder "
+            f"{res['rudder_deg']:g} deg: advance "
             f"{res['advance_L']:.2f} L, transfer {res['transfer_L']:.2f} L, tactical diameter "
             f"{res['tactical_diameter_L']:.2f} L, steady diameter {res['steady_diameter_L']:.2f}"
             f" L, t90 {res['t90_s']:.1f} s, speed ratio {res['speed_ratio']:.2f}, heel "
@@ -608,13 +712,15 @@ def _cmd_ship_zigzag(args: argparse.Namespace) -> int:
     from seacue.ship.report import zigzag_report
 
     res = zigzag_report(args.ship, args.angle_deg, args.rudder_deg, args.dt, args.dof)
+    res.setdefault("dof", args.dof)
     if args.json:
         _print_json(res)
     else:
         over = ", ".join(f"{v:.2f}" for v in res["overshoots_deg"])
         times = ", ".join(f"{v:.1f}" for v in res["peak_times_s"])
         print(
-            f"seacue ship zigzag: {res['ship']} {res['angle_deg']:g}/{res['rudder_deg']:g}: "
+            f"seacue ship zigzag: {res['ship']} ({res['dof']}-DOF) "
+            f"{res['angle_deg']:g}/{res['rudder_deg']:g}: "
             f"overshoots {over} deg at {times} s"
         )
     return 0
@@ -776,6 +882,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return handler(args)
     except SeacueError as exc:
         print(f"seacue {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        if exc.filename is None:
+            raise
+        # A file or device the user named (an option's path): say which, without a traceback.
+        print(f"seacue {args.command}: error: {exc.filename}: {exc.strerror}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:  # pragma: no cover - interactive
         return 130

@@ -99,10 +99,18 @@ Vec2 = tuple[float, float]
 
 
 def _vec(name: str, value: object, n: int, lo: float, hi: float) -> tuple[float, ...]:
+    bad = f"{name} must be a number or {n} numbers, got {value!r}"
+    if isinstance(value, (str, bytes, bool)):
+        raise SeacueError(bad)
     try:
         v = tuple(float(x) for x in value)  # type: ignore[attr-defined]
     except TypeError:
-        v = (float(value),) * n  # type: ignore[arg-type]
+        try:
+            v = (float(value),) * n  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            raise SeacueError(bad) from None
+    except ValueError:
+        raise SeacueError(bad) from None
     if len(v) != n:
         raise SeacueError(f"{name} must have {n} values, got {len(v)}")
     for x in v:

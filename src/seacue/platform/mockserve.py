@@ -12,11 +12,13 @@ it parks, datagrams are still answered (the rig's state, PARKING) but not applie
 from __future__ import annotations
 
 import csv
+import errno
 import logging
 import math
 import select
 import signal
 import socket
+import sys
 import time
 from pathlib import Path
 from typing import Any, Protocol
@@ -141,7 +143,15 @@ class TelemetryWriter:
 class _UdpLink:
     def __init__(self, host: str, port: int) -> None:
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.sock.bind((host, port))
+        try:
+            self.sock.bind((host, port))
+        except OSError as exc:
+            self.sock.close()
+            why = "the port is in use" if exc.errno == errno.EADDRINUSE else exc.strerror
+            raise ConfigError(
+                f"cannot listen on udp://{host}:{port}: {why} (--host, --port; --port 0 takes "
+                "any free port)"
+            ) from None
         self.sock.setblocking(False)
         self.address = self.sock.getsockname()[0:2]
 
@@ -280,7 +290,13 @@ def serve(
         tmp = Path(f"{port_file}.tmp")
         tmp.write_text(f"{link.address[1] if not stream else 0}\n", encoding="ascii")
         tmp.replace(port_file)
-    log.info("mock %s rig listening on %s", protocol, link.address)
+    where = (
+        f"{link.address[0]} at {link.address[1]} baud"
+        if stream
+        else f"udp://{link.address[0]}:{link.address[1]}"
+    )
+    sys.stderr.write(f"mock {protocol} rig listening on {where}\n")
+    sys.stderr.flush()
     last_sender: Any = "serial" if stream else None
     next_feedback = start + params.feedback_period_s
     next_row = start

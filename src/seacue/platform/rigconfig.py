@@ -8,6 +8,11 @@ A rig file is TOML with up to four tables, each optional:
 - ``[template]``: a template output (:meth:`TemplateConfig.from_dict`).
 
 Unknown tables and keys are errors that name them and list the valid ones.
+
+The service config (``seacue run --config``) holds the same four tables, so one file serves
+``seacue run``, ``seacue rig info`` and ``seacue mock-rig``: a file with any of the service's
+other tables (``[service]``, ``[source]``, ``[link]`` ...) is validated whole, as ``seacue
+run`` would, and its rig tables are taken from it.
 """
 
 from __future__ import annotations
@@ -27,23 +32,46 @@ from seacue.platform.moog import MoogConfig
 from seacue.platform.template import TemplateConfig
 from seacue.platform.workspace import Workspace
 
-__all__ = ["RigConfig", "load_rig_config", "rig_info"]
+__all__ = ["RigConfig", "load_rig_config", "parse_mock_rig", "rig_info"]
 
 TABLES = ("rig", "mock_rig", "moog", "template")
 
 
 @dataclass(frozen=True)
 class RigConfig:
-    """The parsed tables (defaults where a table is absent)."""
+    """The parsed tables (defaults where a table is absent); from a service config also its
+    ``link.protocol`` and ``link.url`` (None for a rig file)."""
 
     geometry: StewartGeometry = field(default_factory=StewartGeometry.default)
     mock_rig: dict[str, Any] = field(default_factory=dict)
     moog: MoogConfig = field(default_factory=MoogConfig)
     template: TemplateConfig = field(default_factory=TemplateConfig)
+    protocol: str | None = None
+    link_url: str | None = None
+
+
+def parse_mock_rig(table: Any, where: str) -> dict[str, Any]:
+    """The ``[mock_rig]`` table: keyword arguments of
+    :class:`~seacue.platform.mockrig.MockRigParams`, checked (names and ranges) with
+    ``where`` (the file) named in the error."""
+    from seacue.platform.mockrig import MockRigParams
+
+    if not isinstance(table, dict):
+        raise ConfigError(f"{where}: [mock_rig] must be a table")
+    values = dict(table)
+    check_keys(values, MockRigParams.__dataclass_fields__, f"{where}: mock_rig")
+    try:
+        MockRigParams(**values)  # validate now, with the file named in the error
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"{where}: mock_rig: {exc}") from None
+    except ConfigError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+    return values
 
 
 def load_rig_config(path: str | Path | None) -> RigConfig:
-    """Read ``path`` (None: every default).
+    """Read ``path`` (None: every default): a rig file, or a service config (validated whole
+    by :func:`seacue.service.config.parse_config`, its rig tables taken from it).
 
     Raises
     ------
@@ -52,10 +80,21 @@ def load_rig_config(path: str | Path | None) -> RigConfig:
     """
     if path is None:
         return RigConfig()
-    from seacue.platform.mockrig import MockRigParams
-
     doc = load_toml(path)
-    check_keys(doc, TABLES, str(path))
+    if set(doc) - set(TABLES):
+        from seacue.service.config import TABLES as SERVICE_TABLES
+        from seacue.service.config import parse_config
+
+        check_keys(doc, SERVICE_TABLES, str(path))
+        cfg = parse_config(doc, str(path))
+        return RigConfig(
+            cfg.geometry,
+            dict(cfg.mock_rig),
+            cfg.moog,
+            cfg.template,
+            cfg.link.protocol,
+            cfg.link.url,
+        )
     for name in TABLES:
         if name in doc and not isinstance(doc[name], dict):
             raise ConfigError(f"{path}: [{name}] must be a table")
@@ -63,10 +102,7 @@ def load_rig_config(path: str | Path | None) -> RigConfig:
     if "rig" in doc:
         kw["geometry"] = StewartGeometry.from_dict(doc["rig"], f"{path}: rig")
     if "mock_rig" in doc:
-        values = dict(doc["mock_rig"])
-        check_keys(values, MockRigParams.__dataclass_fields__, f"{path}: mock_rig")
-        MockRigParams(**values)  # validate now, with the file named in the error
-        kw["mock_rig"] = values
+        kw["mock_rig"] = parse_mock_rig(doc["mock_rig"], str(path))
     if "moog" in doc:
         kw["moog"] = MoogConfig.from_dict(doc["moog"], f"{path}: moog")
     if "template" in doc:

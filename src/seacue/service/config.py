@@ -47,6 +47,7 @@ TABLES = (
     "rig",
     "moog",
     "template",
+    "mock_rig",
     "link",
     "engage",
     "limits",
@@ -225,6 +226,9 @@ class ServiceConfig:
     geometry: StewartGeometry = field(default_factory=StewartGeometry.default)
     moog: MoogConfig = field(default_factory=MoogConfig)
     template: TemplateConfig = field(default_factory=TemplateConfig)
+    #: ``[mock_rig]``: keyword arguments of :class:`~seacue.platform.mockrig.MockRigParams`
+    #: for ``seacue mock-rig --config`` (``seacue run`` ignores them).
+    mock_rig: dict[str, Any] = field(default_factory=dict)
     link: LinkSettings = field(default_factory=LinkSettings)
     engage: EngageSettings = field(default_factory=EngageSettings)
     limits: LimitSettings = field(default_factory=LimitSettings)
@@ -248,6 +252,11 @@ class ServiceConfig:
         ``--duration S``, ``--telemetry FILE``."""
         cfg = self
         if source is not None:
+            if not source.startswith("udp://"):
+                raise ConfigError(
+                    f"--source: expected udp://HOST:PORT (motion input arrives over UDP), "
+                    f"got {source!r}"
+                )
             info = _parse_url(source, "--source")
             if info["kind"] != "udp":
                 raise ConfigError(f"--source: expected udp://HOST:PORT, got {source!r}")
@@ -429,6 +438,10 @@ def parse_config(doc: dict[str, Any], origin: str = "<config>", text: str = "") 
         kw["moog"] = MoogConfig.from_dict(_table(doc, "moog", f), f"{f}: moog")
     if "template" in doc:
         kw["template"] = TemplateConfig.from_dict(_table(doc, "template", f), f"{f}: template")
+    if "mock_rig" in doc:
+        from seacue.platform.rigconfig import parse_mock_rig
+
+        kw["mock_rig"] = parse_mock_rig(doc["mock_rig"], f)
     ln = _table(doc, "link", f)
     w = f"{f}: link"
     check_keys(
@@ -582,6 +595,10 @@ preset = "ship"            # "ship" (attitude channel), "ship-classical", "fligh
 # [rig]                    # rig geometry (docs/config.md); the default rig if absent
 # base_radius = 0.9
 # stroke = [0.86, 1.26]
+
+# [mock_rig]               # read by seacue mock-rig --config THIS_FILE only; run ignores it
+# timeout_s = 0.2          # (and seacue rig info --config THIS_FILE reads [rig] from here)
+# ramp_speed = 0.1
 
 [link]
 protocol = "native"        # "native", "moog" (then a [moog] table) or "template" ([template])

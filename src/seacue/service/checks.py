@@ -1,0 +1,632 @@
+"""What ``seacue config check`` finds in a service config beyond its keys and ranges.
+
+:func:`parse_config <seacue.service.config.parse_config>` checks each key on its own. The
+checks here look at what the run will open and at how the tables fit together:
+
+- :func:`open_checks`: every file and port the run opens at start (the replay, its format,
+  mounting and specific-force settings; the telemetry file; key files; the motion-input
+  port; a serial device) and the rig codec, built as the run builds it. ``seacue run`` runs
+  these first and refuses to start on an error, so the two agree.
+- :func:`cross_checks`: codec envelopes and value ranges against the workspace and the
+  washout's output limits (naming a pose the codec would refuse mid-run), the park timeout
+  against the park ramp of a rig without feedback, the frame rate a Moog MBC expects.
+- :func:`rig_checks`: the service's ``[rig]`` limits and protocol tables against the rig's
+  own configuration (a ``seacue mock-rig`` config), and for the Moog protocol against the
+  published 6DOF2000E figures.
+
+Each finding has a level (``"error"`` or ``"warning"``), the config keys it is about and one
+sentence saying what happens at run time.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import math
+import os
+import socket
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from seacue.errors import SeacueError
+
+__all__ = [
+    "MOOG_A_MAX_MPS2",
+    "MOOG_V_MAX_M_S",
+    "Finding",
+    "check_config",
+    "cross_checks",
+    "open_checks",
+    "rig_checks",
+    "washout_bounds",
+]
+
+log = logging.getLogger(__name__)
+
+G = 9.80665
+#: Rough 6DOF2000E linear rate [m/s] and acceleration [m/s^2] (0.5 m/s, 0.6 g): figures from
+#: memory in public notes, not from a Moog datasheet (CDS7238 has the real ones).
+MOOG_V_MAX_M_S = 0.5
+MOOG_A_MAX_MPS2 = 0.6 * G
+
+_POSE_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+_ROTATION = (False, False, False, True, True, True)
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One finding: ``level`` (``"error"`` or ``"warning"``), the config ``keys`` it is
+    about (``table.key``; a key of the rig's own file is prefixed with that file) and a
+    one-sentence ``message``."""
+
+    level: str
+    keys: tuple[str, ...]
+    message: str
+
+    def as_dict(self) -> dict[str, Any]:
+        """As JSON: ``{"level", "keys", "message"}``."""
+        return {"level": self.level, "keys": list(self.keys), "message": self.message}
+
+    def __str__(self) -> str:
+        return f"{self.level} [{', '.join(self.keys)}]: {self.message}"
+
+
+def _err(keys: tuple[str, ...], message: str) -> Finding:
+    return Finding("error", keys, message)
+
+
+def _warn(keys: tuple[str, ...], message: str) -> Finding:
+    return Finding("warning", keys, message)
+
+
+def _fmt(name: str, v: float) -> str:
+    if _ROTATION[_POSE_NAMES.index(name)]:
+        return f"{math.degrees(v):+.1f} deg"
+    return f"{v:+.3f} m"
+
+
+# -- files and ports ------------------------------------------------------------------------------
+
+
+def _replay(cfg: Any) -> list[Finding]:
+    from seacue.service.sources import load_replay
+
+    s = cfg.source
+    path = s.file
+    out: list[Finding] = []
+    try:
+        motion = load_replay(s, cfg.rate_hz)
+    except IsADirectoryError:
+        return [_err(("source.replay.file",), f"{path} is a folder, not a recording")]
+    except OSError as exc:
+        return [_err(("source.replay.file",), f"cannot read {path}: {exc.strerror or exc}")]
+    except UnicodeDecodeError as exc:
+        return [
+            _err(
+                ("source.replay.file", "source.replay.format"),
+                f"{path} is not UTF-8 text (byte {exc.start}: {exc.reason}) and no binary "
+                "format was recognised; give source.replay.format (docs/imu.md)",
+            )
+        ]
+    except (SeacueError, ValueError) as exc:
+        text = str(exc)
+        key = text.split(":", 1)[0] if text.startswith("source.replay.") else "source.replay.file"
+        if not text.startswith(key):
+            text = f"{path}: {text}"
+        return [_err((key,), text)]
+    n = len(getattr(motion, "t", ()))
+    if n < 2:
+        out.append(_err(("source.replay.file",), f"{path}: a replay needs at least two samples"))
+    if s.mounting is not None and s.format in ("auto", "seacue") and _is_seacue_csv(path):
+        out.append(
+            _warn(
+                ("source.replay.mounting",),
+                f"{path} is a seacue VehicleMotion CSV (already in vehicle axes): "
+                "source.replay.mounting, specific_force and acc_sign are not used",
+            )
+        )
+    return out
+
+
+def _is_seacue_csv(path: str) -> bool:
+    from seacue.errors import MotionDataError
+    from seacue.motion import VehicleMotion
+
+    try:
+        VehicleMotion.from_csv(path)
+    except (MotionDataError, OSError, UnicodeDecodeError, ValueError):
+        return False
+    return True
+
+
+def _telemetry(cfg: Any) -> list[Finding]:
+    te = cfg.telemetry
+    if not te.file:
+        return []
+    out: list[Finding] = []
+    p = Path(te.file)
+    if te.format == "parquet":
+        try:
+            import pyarrow  # noqa: F401
+        except ImportError:
+            out.append(
+                _err(
+                    ("telemetry.format",),
+                    'telemetry.format = "parquet" needs pyarrow, which is not installed '
+                    '(pip install pyarrow, or format = "csv")',
+                )
+            )
+    if p.is_dir():
+        return [*out, _err(("telemetry.file",), f"{p} is a folder; give a file name")]
+    existed = p.exists()
+    try:
+        with p.open("a", encoding="utf-8"):  # append: an existing file is not truncated
+            pass
+    except OSError as exc:
+        why = exc.strerror or str(exc)
+        if not p.parent.is_dir():
+            why = f"the folder {p.parent} does not exist"
+        return [*out, _err(("telemetry.file",), f"cannot write the telemetry file {p}: {why}")]
+    if not existed:
+        try:
+            p.unlink()
+        except OSError:  # pragma: no cover - just created
+            pass
+    return out
+
+
+def _key_files(cfg: Any) -> list[Finding]:
+    from seacue.wire import load_key
+
+    out: list[Finding] = []
+    for key, path, used, why in (
+        ("source.udp.key_file", cfg.source.key_file, cfg.source.kind == "udp", "source.kind"),
+        (
+            "link.key_file",
+            getattr(cfg.link, "key_file", None),
+            cfg.link.protocol == "native",
+            "link.protocol",
+        ),
+    ):
+        if not path:
+            continue
+        try:
+            load_key(path, key)
+        except SeacueError as exc:
+            out.append(_err((key,), str(exc)))
+            continue
+        if not used:
+            out.append(_warn((key, why), f"{key} is set but not used with this {why}"))
+    return out
+
+
+def _ports(cfg: Any) -> list[Finding]:
+    from seacue.platform.transport import parse_url
+
+    out: list[Finding] = []
+    if cfg.source.kind == "udp":
+        host, port = cfg.source.listen
+        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            sock.bind((host, port))
+        except OSError as exc:
+            out.append(
+                _err(
+                    ("source.udp.listen",),
+                    f"cannot listen on {host}:{port}: {exc.strerror or exc} (is another "
+                    "seacue run using it?)",
+                )
+            )
+        finally:
+            sock.close()
+    spec = parse_url(cfg.link.url)
+    if spec["kind"] == "serial" and not spec["port"].startswith("loop://"):
+        # Not opened: opening a serial port toggles DTR, which resets many microcontrollers.
+        # A warning: a USB adapter appears when it is plugged in.
+        if not os.path.exists(spec["port"]):
+            out.append(
+                _warn(
+                    ("link.url",),
+                    f"no serial device {spec['port']} (yet): seacue run cannot start until it "
+                    "is there (plugged in, with permission to open it)",
+                )
+            )
+    return out
+
+
+def _codec(cfg: Any) -> list[Finding]:
+    from seacue.service.runner import make_codec
+
+    try:
+        make_codec(cfg)
+    except SeacueError as exc:
+        return [_err(("link.protocol", cfg.link.protocol), str(exc))]
+    return []
+
+
+def open_checks(cfg: Any) -> list[Finding]:
+    """The files, ports and codec the run opens at start (see the module docstring).
+
+    Parameters
+    ----------
+    cfg : ServiceConfig
+        A parsed config (command-line overrides applied).
+
+    Returns
+    -------
+    list of Finding
+    """
+    out: list[Finding] = []
+    if cfg.source.kind == "replay":
+        out += _replay(cfg)
+    out += _telemetry(cfg)
+    out += _key_files(cfg)
+    out += _ports(cfg)
+    out += _codec(cfg)
+    return out
+
+
+# -- how the tables fit together ------------------------------------------------------------------
+
+
+def _rate_channel_gain(wn: float, zeta: float) -> float:
+    """The L1 norm of the rotational high-pass ``s / (s^2 + 2 zeta wn s + wn^2)`` (the angle
+    it makes from an angular rate): the largest angle per unit of a bounded rate [s]."""
+    from scipy import signal
+
+    t = np.linspace(0.0, 40.0 / (zeta * wn) + 40.0 / wn, 20001)
+    _, h = signal.impulse(([1.0, 0.0], [1.0, 2.0 * zeta * wn, wn * wn]), T=t)
+    return float(np.trapezoid(np.abs(h), t))
+
+
+def washout_bounds(params: Any) -> tuple[list[float], list[str]]:
+    """The largest magnitude of each pose DOF the classical washout can command, whatever its
+    input, and what sets it.
+
+    Surge, sway and heave: ``position_limit`` (the output's tanh limit). Roll and pitch: the
+    tilt (``tilt_limit_deg``) plus the attitude channel's soft limit (``attitude_limit_deg``)
+    or, without the attitude channel, the rotational channel. Yaw: the rotational channel,
+    ``rate_limit`` times the L1 norm of its high-pass (ignoring the Euler-rate transformation,
+    so a bound to about ``1 / cos(pitch)``).
+
+    Returns
+    -------
+    (list of float, list of str)
+        Bounds in pose order [m, m, m, rad, rad, rad] and the keys behind each.
+    """
+    w = "washout.classical"
+    bounds = [float(v) for v in params.position_limit]
+    why = [f"{w}.position_limit"] * 3
+    rot = [
+        params.rate_limit[i] * _rate_channel_gain(params.hp_rate_wn[i], params.hp_rate_zeta[i])
+        for i in range(3)
+    ]
+    tilt = math.radians(params.tilt_limit_deg)
+    for i in range(2):
+        if params.attitude_channel:
+            bounds.append(tilt + math.radians(params.attitude_limit_deg[i]))
+            why.append(f"{w}.tilt_limit_deg + attitude_limit_deg")
+        else:
+            bounds.append(tilt + rot[i])
+            why.append(f"{w}.tilt_limit_deg + rate_limit")
+    bounds.append(rot[2])
+    why.append(f"{w}.rate_limit")
+    return bounds, why
+
+
+def _reach(cfg: Any) -> list[tuple[str, float, str]]:
+    """Per DOF and sign, the largest single-DOF pose both the washout and the workspace
+    allow: ``(name, signed value, what limits it)``."""
+    from seacue.platform.workspace import Workspace
+
+    exc = Workspace(cfg.geometry, margin=cfg.limits.stroke_margin_m).excursions(tol=1e-5)
+    bounds, why = washout_bounds(cfg.washout)
+    out = []
+    for i, name in enumerate(_POSE_NAMES):
+        for k, sign in ((0, -1.0), (1, 1.0)):
+            ws = abs(exc[name][k])
+            if bounds[i] < ws:
+                out.append((name, sign * bounds[i], f"the washout ({why[i]})"))
+            else:
+                out.append((name, sign * ws, "the workspace (rig, limits.stroke_margin_m)"))
+    return out
+
+
+def _merge(
+    found: list[tuple[str, float, str, str, str]], level: str, codec: str, tail: str
+) -> list[Finding]:
+    """One finding per DOF from rows ``(name, value, what limits it, key, the codec's end)``
+    of both signs; ``codec`` names what refuses (the envelope, the value range)."""
+    out = []
+    for name in _POSE_NAMES:
+        rows = [r for r in found if r[0] == name]
+        if not rows:
+            continue
+        whats = list(dict.fromkeys(r[2] for r in rows))
+        if len(rows) == 2 and abs(rows[0][1] + rows[1][1]) < 1e-12 and len(whats) == 1:
+            poses = "+-" + _fmt(name, abs(rows[0][1]))[1:]
+        else:
+            poses = " and ".join(_fmt(name, r[1]) for r in rows)
+        ends = " and ".join(dict.fromkeys(r[4] for r in rows))
+        keys = tuple(dict.fromkeys(r[3] for r in rows))
+        out.append(
+            Finding(
+                level,
+                (*keys, "rig", "washout.classical"),
+                f"a {name} of {poses} is reachable (limited by {' and '.join(whats)}) but "
+                f"outside {codec} ({ends}): {tail}",
+            )
+        )
+    return out
+
+
+def _moog_envelope(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Finding]:
+    from seacue.platform.moog import DOF_ORDER
+
+    m = cfg.moog
+    found = []
+    for name, v, what in reach:
+        pose = np.zeros(6)
+        pose[_POSE_NAMES.index(name)] = v
+        dof = m.pose_to_dof(pose)
+        bad = m.outside_envelope(dof)
+        if not bad:
+            continue
+        j = DOF_ORDER.index(bad[0])
+        lo, hi = m.envelope[j]
+        end = lo if dof[j] - m.neutral[j] < 0 else hi
+        key = "moog.envelope_lo" if end == lo else "moog.envelope_hi"
+        unit_end = f"{math.degrees(end):+.1f} deg" if j in (0, 1, 4) else f"{end:+.3f} m"
+        found.append((name, v, what, key, f"{bad[0]} {unit_end} about neutral"))
+    return _merge(
+        found,
+        "error",
+        "the Moog envelope",
+        "the codec would refuse such setpoints mid-run; widen the envelope if the MBC allows "
+        "it, or narrow the washout limits",
+    )
+
+
+def _template_range(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Finding]:
+    from seacue.platform.kinematics import inverse_kinematics
+
+    vr = cfg.template.value_range
+    if vr is None:
+        return []
+    vlo, vhi = min(vr), max(vr)
+    g = cfg.geometry
+    m = cfg.limits.stroke_margin_m
+    ulo, uhi = g.stroke[0] + m, g.stroke[1] - m
+    if vlo <= ulo and vhi >= uhi:
+        return []
+    found = []
+    for name, v, what in reach:
+        pose = np.zeros(6)
+        pose[_POSE_NAMES.index(name)] = v
+        lengths = inverse_kinematics(g, pose)
+        lo, hi = float(lengths.min()), float(lengths.max())
+        if lo < vlo or hi > vhi:
+            bad = lo if lo < vlo else hi
+            found.append(
+                (
+                    name,
+                    v,
+                    what,
+                    "template.value_range",
+                    f"needs a length of {bad:.4f} m",
+                )
+            )
+    out = _merge(
+        found,
+        "error",
+        f"template.value_range [{vlo:g}, {vhi:g}] m",
+        "the codec would refuse such setpoints mid-run",
+    )
+    if not out:
+        out.append(
+            _warn(
+                ("template.value_range", "rig.stroke", "limits.stroke_margin_m"),
+                f"template.value_range [{vlo:g}, {vhi:g}] m is narrower than the usable stroke "
+                f"[{ulo:g}, {uhi:g}] m: no single-DOF pose the washout makes needs more, but "
+                "a combined one may be refused",
+            )
+        )
+    return out
+
+
+def _ramp_speed() -> float:
+    from seacue.platform.codec import RigSession
+
+    return float(RigSession.__dataclass_fields__["ramp_speed"].default)
+
+
+def _park_ramp(cfg: Any) -> list[Finding]:
+    from seacue.service.runner import make_codec
+
+    try:
+        if make_codec(cfg).has_feedback:
+            return []
+    except SeacueError:
+        return []  # reported by open_checks
+    g = cfg.geometry
+    v = _ramp_speed()
+    park = g.park_lengths
+    normal = float(np.max(np.abs(g.home_lengths - park))) / v
+    m = cfg.limits.stroke_margin_m
+    worst = max(float(np.max(g.stroke[1] - m - park)), float(np.max(park - g.stroke[0] - m))) / v
+    t = cfg.engage.park_timeout_s
+    if t < normal:
+        return [
+            _err(
+                ("engage.park_timeout_s",),
+                f"engage.park_timeout_s {t:g} s is shorter than the park ramp of a rig without "
+                f"feedback ({normal:.1f} s from neutral to the park lengths at {v:g} m/s): the "
+                "run would end before the rig is parked",
+            )
+        ]
+    if t < worst:
+        return [
+            _warn(
+                ("engage.park_timeout_s",),
+                f"engage.park_timeout_s {t:g} s is shorter than the longest park ramp of a rig "
+                f"without feedback ({worst:.1f} s from a stroke end at {v:g} m/s), as after a "
+                "fault mid-motion",
+            )
+        ]
+    return []
+
+
+def cross_checks(cfg: Any) -> list[Finding]:
+    """How the tables fit together (see the module docstring).
+
+    Parameters
+    ----------
+    cfg : ServiceConfig
+
+    Returns
+    -------
+    list of Finding
+    """
+    out: list[Finding] = []
+    proto = cfg.link.protocol
+    if proto == "moog" and cfg.moog.mode == "dof":
+        out += _moog_envelope(cfg, _reach(cfg))
+    if proto == "template":
+        out += _template_range(cfg, _reach(cfg))
+    out += _park_ramp(cfg)
+    if proto == "moog" and abs(cfg.rate_hz - 60.0) > 1e-9:
+        out.append(
+            _warn(
+                ("service.rate_hz", "link.protocol"),
+                f"service.rate_hz is {cfg.rate_hz:g} Hz; a 6DOF2000E is driven at a fixed 60 Hz "
+                "in the public host code (MCIS), and the MBC latches LOW_IDLE_RATE when frames "
+                "come too slowly: confirm the rate in its documentation",
+            )
+        )
+    return out
+
+
+# -- the rig's own configuration ------------------------------------------------------------------
+
+
+def _fields(obj: Any) -> dict[str, Any]:
+    return {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
+
+
+def rig_checks(cfg: Any, rig: Any = None, rig_origin: str = "rig config") -> list[Finding]:
+    """The service's ``[rig]`` limits and protocol tables against the rig's own.
+
+    Parameters
+    ----------
+    cfg : ServiceConfig
+    rig : RigConfig, optional
+        A mock rig's configuration (:func:`seacue.platform.rigconfig.load_rig_config`);
+        None: only the published 6DOF2000E figures, for the Moog protocol.
+    rig_origin : str
+        The rig file's name, for the messages.
+
+    Returns
+    -------
+    list of Finding
+    """
+    out: list[Finding] = []
+    g = cfg.geometry
+    if rig is not None:
+        r = rig.geometry
+        for key, unit in (("max_velocity", "m/s"), ("max_acceleration", "m/s^2")):
+            mine, theirs = getattr(g, key), getattr(r, key)
+            if mine > theirs * (1.0 + 1e-9):
+                out.append(
+                    _err(
+                        (f"rig.{key}", f"{rig_origin}: rig.{key}"),
+                        f"rig.{key} {mine:g} {unit} exceeds the rig's {theirs:g} {unit} "
+                        f"({rig_origin}): the service would command actuators faster than the "
+                        "rig can follow",
+                    )
+                )
+        if g.stroke[0] < r.stroke[0] or g.stroke[1] > r.stroke[1]:
+            out.append(
+                _err(
+                    ("rig.stroke", f"{rig_origin}: rig.stroke"),
+                    f"rig.stroke {list(g.stroke)} m reaches beyond the rig's {list(r.stroke)} m "
+                    f"({rig_origin})",
+                )
+            )
+        mine_f, theirs_f = _fields(g), _fields(r)
+        skip = {"max_velocity", "max_acceleration", "stroke"}
+        differ = sorted(
+            k
+            for k in mine_f
+            if k not in skip and not np.array_equal(np.asarray(mine_f[k]), np.asarray(theirs_f[k]))
+        )
+        if differ:
+            out.append(
+                _warn(
+                    tuple(f"rig.{k}" for k in differ),
+                    f"the service's rig geometry differs from {rig_origin} in "
+                    f"{', '.join(differ)}: commanded lengths would put the rig in other poses",
+                )
+            )
+        proto = cfg.link.protocol
+        if proto in ("moog", "template"):
+            mine_p, theirs_p = _fields(getattr(cfg, proto)), _fields(getattr(rig, proto))
+            differ = sorted(k for k in mine_p if mine_p[k] != theirs_p[k])
+            if differ:
+                out.append(
+                    _err(
+                        tuple(f"{proto}.{k}" for k in differ),
+                        f"[{proto}] differs from {rig_origin} in {', '.join(differ)}: the rig "
+                        "would read the frames differently",
+                    )
+                )
+        from seacue.platform.mockrig import MockRigParams
+
+        params = MockRigParams(**rig.mock_rig)
+        if cfg.dt >= params.timeout_s:
+            out.append(
+                _err(
+                    ("service.rate_hz", f"{rig_origin}: mock_rig.timeout_s"),
+                    f"one tick ({cfg.dt * 1e3:.0f} ms) is longer than the rig's command timeout "
+                    f"({params.timeout_s:g} s): it would time out between commands",
+                )
+            )
+        ramp = float(np.max(np.abs(r.home_lengths - r.park_lengths))) / params.ramp_speed
+        if proto != "template" and cfg.engage.park_timeout_s < ramp:
+            out.append(
+                _err(
+                    ("engage.park_timeout_s", f"{rig_origin}: mock_rig.ramp_speed"),
+                    f"engage.park_timeout_s {cfg.engage.park_timeout_s:g} s is shorter than the "
+                    f"rig's own park ramp ({ramp:.1f} s at {params.ramp_speed:g} m/s)",
+                )
+            )
+    if cfg.link.protocol == "moog":
+        note = (
+            "a figure from memory in public notes, not a Moog datasheet: confirm it in the "
+            "6DOF2000E documentation (CDS7238)"
+        )
+        if g.max_velocity > MOOG_V_MAX_M_S:
+            out.append(
+                _warn(
+                    ("rig.max_velocity",),
+                    f"rig.max_velocity {g.max_velocity:g} m/s is above the 6DOF2000E's linear "
+                    f"rate of about {MOOG_V_MAX_M_S:g} m/s ({note})",
+                )
+            )
+        if g.max_acceleration > MOOG_A_MAX_MPS2:
+            out.append(
+                _warn(
+                    ("rig.max_acceleration",),
+                    f"rig.max_acceleration {g.max_acceleration:g} m/s^2 is above the "
+                    f"6DOF2000E's acceleration of about 0.6 g ({MOOG_A_MAX_MPS2:.2f} m/s^2; "
+                    f"{note})",
+                )
+            )
+    return out
+
+
+def check_config(cfg: Any, rig: Any = None, rig_origin: str = "rig config") -> list[Finding]:
+    """Every check: :func:`open_checks`, :func:`cross_checks` and :func:`rig_checks`."""
+    return [*open_checks(cfg), *cross_checks(cfg), *rig_checks(cfg, rig, rig_origin)]
