@@ -85,3 +85,52 @@ def test_washout_plot(tmp_path, capsys):
     params.write_text('[washout]\npreset = "flight"\n[washout.classical]\ntilt_limt = 12\n')
     assert main(["washout", "plot", "--params", str(params), "--out", str(tmp_path)]) == 2
     assert "unknown classical washout parameter(s) tilt_limt" in capsys.readouterr().err
+
+
+def test_washout_preset_choices(capsys):
+    from seacue.cli import WASHOUT_PRESETS
+    from seacue.cueing.presets import CLASSICAL_PRESETS
+
+    assert WASHOUT_PRESETS == tuple(CLASSICAL_PRESETS)
+    # Before: "--preset.preset: unknown preset 'nope'".
+    with pytest.raises(SystemExit) as exc:
+        main(["washout", "plot", "--preset", "nope", "--out", "x"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "argument --preset: invalid choice: 'nope'" in err and "--preset.preset" not in err
+
+
+def test_washout_plot_reads_the_service_config(tmp_path, capsys):
+    from seacue.service.config import EXAMPLE_CONFIG
+
+    svc = tmp_path / "svc.toml"
+    svc.write_text(EXAMPLE_CONFIG.replace('preset = "ship" ', 'preset = "flight"'))
+    assert main(["washout", "plot", "--params", str(svc), "--out", str(tmp_path), "--json"]) == 0
+    x = json.loads(capsys.readouterr().out)["at_10s_period"]["acceleration"]["x"]
+    assert abs(x["gain"] - 0.24) < 0.01  # the flight set, as in test_washout_plot
+
+
+@pytest.mark.parametrize("cmd", [["ship", "turning"], ["ship", "zigzag"]])
+def test_ship_manoeuvres_say_their_model(cmd, capsys):
+    with pytest.raises(SystemExit):
+        main([*cmd, "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert "4-DOF model (surge, sway, yaw, roll) unless --dof 3" in out
+    assert "4 (with roll; the default)" in out
+
+
+def test_ship_zigzag_reports_the_dof(capsys):
+    args = ["ship", "zigzag", "--angle-deg", "10", "--ship", "kvlcc2-model"]
+    assert main([*args, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["dof"] == 4
+    assert main([*args, "--dof", "3"]) == 0
+    assert "(3-DOF)" in capsys.readouterr().out
+
+
+def test_missing_config_files_are_named(tmp_path, capsys):
+    gone = str(tmp_path / "gone.toml")
+    for cmd in (["run", "--no-keys"], ["rig", "info"], ["config", "check"]):
+        args = [*cmd, gone] if cmd[0] == "config" else [*cmd, "--config", gone]
+        assert main(args) == 2, cmd
+        err = capsys.readouterr().err
+        assert "gone.toml" in err and "Traceback" not in err

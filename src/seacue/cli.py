@@ -290,18 +290,23 @@ def _add_mock_rig(sub: argparse._SubParsersAction) -> None:
         "last sender (template controllers answer nothing). Prints where it listens on "
         "stderr. SIGINT/SIGTERM park the rig and exit 0.",
     )
-    p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
+    p.add_argument(
+        "--host",
+        help="address to listen on (default 127.0.0.1, or the host of link.url when --config "
+        "is a service config)",
+    )
     p.add_argument(
         "--port",
         type=int,
-        default=7701,
-        help="UDP port (default 7701, where the example service config sends; 0 = any free port)",
+        help="UDP port (default 7701, where the example service config sends, or the port of "
+        "link.url when --config is a service config; 0 = any free port)",
     )
     p.add_argument(
         "--config",
         metavar="FILE",
         help="TOML with [rig], [mock_rig], [moog], [template] tables: a rig file or the "
-        "service config itself (its other tables are checked and not used)",
+        "service config itself (its other tables are checked, and [link] gives the default "
+        "protocol, host and port)",
     )
     p.add_argument("--port-file", metavar="FILE", help="write the bound port here once ready")
     p.add_argument(
@@ -349,6 +354,22 @@ def _add_mock_rig(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(handler=_cmd_mock_rig)
 
 
+def _check_writable(path: str, option: str) -> None:
+    """Raise a SeacueError naming ``option`` unless ``path`` can be written (probed by opening
+    it for append, so that an existing file is not truncated; a new one is removed again)."""
+    from pathlib import Path
+
+    p = Path(path)
+    existed = p.exists()
+    try:
+        with p.open("a"):
+            pass
+    except OSError as exc:
+        raise SeacueError(f"{option}: cannot write {p}: {exc.strerror}") from None
+    if not existed:
+        p.unlink(missing_ok=True)
+
+
 def _cmd_mock_rig(args: argparse.Namespace) -> int:
     from seacue.platform.mockrig import MockRigParams
     from seacue.platform.mockserve import serve
@@ -366,6 +387,9 @@ def _cmd_mock_rig(args: argparse.Namespace) -> int:
     host = args.host if args.host is not None else host
     port = args.port if args.port is not None else port
     protocol = args.protocol or cfg.protocol or "native"
+    for option, path in (("--telemetry", args.telemetry), ("--port-file", args.port_file)):
+        if path is not None:
+            _check_writable(path, option)
     values = dict(cfg.mock_rig)
     if args.timeout is not None:
         values["timeout_s"] = args.timeout

@@ -61,6 +61,13 @@ def test_overrides():
     assert cfg.telemetry.file == "t.csv"
     with pytest.raises(ConfigError, match="--source: expected udp://HOST:PORT"):
         ServiceConfig().with_overrides(source="serial:///dev/ttyS0")
+    # Before: --source tcp://... answered "expected udp://..., serial://... or loop://", and
+    # --source loop:// then "--source: expected udp://HOST:PORT". Now one message, no loop://.
+    for url in ("loop://", "tcp://x:1"):
+        with pytest.raises(ConfigError) as exc:
+            ServiceConfig().with_overrides(source=url)
+        assert "expected udp://HOST:PORT" in str(exc.value) and "loop" not in str(exc.value)[:60]
+    assert ServiceConfig().with_overrides(rig="loop://").link.url == "loop://"
     with pytest.raises(ConfigError, match="--rig: bad address"):
         ServiceConfig().with_overrides(rig="udp://nohost")
 
@@ -81,3 +88,20 @@ def test_config_cli(tmp_path, capsys):
 def test_parse_config_without_file():
     cfg = parse_config({"service": {"rate_hz": 250}})
     assert cfg.dt == pytest.approx(0.004)
+
+
+def test_mock_rig_table_is_checked_and_kept(tmp_path):
+    cfg = parse_config({"mock_rig": {"timeout_s": 0.5, "ramp_speed": 0.2}})
+    assert cfg.mock_rig == {"timeout_s": 0.5, "ramp_speed": 0.2}
+    msg = _err(tmp_path, "[mock_rig]\nramp_sped = 1\n")
+    assert "bad.toml: mock_rig: unknown key(s) ramp_sped" in msg
+    msg = _err(tmp_path, "[mock_rig]\nramp_speed = 100\n")
+    assert "bad.toml: mock_rig.ramp_speed must be in [0.001, 10.0], got 100.0" in msg
+    assert "[mock_rig]" in EXAMPLE_CONFIG
+
+
+@pytest.mark.parametrize("value", ['"big"', '[1, "x", 2]', "true"])
+def test_a_string_for_a_washout_number_is_a_config_error(tmp_path, value):
+    # Before: ValueError "could not convert string to float: 'b'" with a traceback.
+    msg = _err(tmp_path, f"[washout.classical]\nforce_scale = {value}\n")
+    assert "washout.classical: force_scale must be a number or 3 numbers, got" in msg

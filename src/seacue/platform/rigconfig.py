@@ -62,10 +62,10 @@ def parse_mock_rig(table: Any, where: str) -> dict[str, Any]:
     check_keys(values, MockRigParams.__dataclass_fields__, f"{where}: mock_rig")
     try:
         MockRigParams(**values)  # validate now, with the file named in the error
+    except ConfigError as exc:  # it names mock_rig.KEY
+        raise ConfigError(f"{where}: {exc}") from None
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"{where}: mock_rig: {exc}") from None
-    except ConfigError as exc:
-        raise ConfigError(f"{where}: {exc}") from None
     return values
 
 

@@ -113,8 +113,13 @@ def _replay(cfg: Any) -> list[Finding]:
         ]
     except (SeacueError, ValueError) as exc:
         text = str(exc)
-        key = text.split(":", 1)[0] if text.startswith("source.replay.") else "source.replay.file"
-        if not text.startswith(key):
+        if text.startswith("source.replay."):
+            key = text.split(":", 1)[0]
+        elif text.startswith("mounting"):
+            key = "source.replay.mounting"
+        else:
+            key = "source.replay.file"
+        if not text.startswith(key) and str(path) not in text:
             text = f"{path}: {text}"
         return [_err((key,), text)]
     n = len(getattr(motion, "t", ()))
