@@ -338,3 +338,16 @@ def test_check_and_run_agree_on_what_stops_a_run(case, tmp_path, capsys, monkeyp
     assert main(["run", "--config", str(path), "--no-keys", "--duration", "0.1"]) == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+def test_rig_link_bind_address_that_cannot_be_bound(tmp_path):
+    busy = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    busy.bind(("127.0.0.1", 0))
+    try:
+        port = busy.getsockname()[1]
+        # Before: OSError "Address already in use" with a traceback from seacue run.
+        cfg = _cfg(tmp_path, f'[link]\nurl = "udp://127.0.0.1:7701?bind=127.0.0.1:{port}"\n')
+        msg = _one(open_checks(cfg), "error", "link.url")
+        assert f"cannot bind the rig link to 127.0.0.1:{port}" in msg
+    finally:
+        busy.close()

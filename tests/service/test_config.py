@@ -105,3 +105,9 @@ def test_a_string_for_a_washout_number_is_a_config_error(tmp_path, value):
     # Before: ValueError "could not convert string to float: 'b'" with a traceback.
     msg = _err(tmp_path, f"[washout.classical]\nforce_scale = {value}\n")
     assert "washout.classical: force_scale must be a number or 3 numbers, got" in msg
+
+
+def test_scenario_errors_name_the_table_once(tmp_path):
+    msg = _err(tmp_path, '[source.ship]\nrudder_times = "x"\n')
+    # Before: "bad.toml: source.ship: bad.toml: source.ship: could not convert ...".
+    assert msg.count("source.ship") == 1 and msg.startswith(str(tmp_path / "bad.toml"))

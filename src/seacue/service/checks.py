@@ -21,6 +21,7 @@ sentence saying what happens at run time.
 from __future__ import annotations
 
 import dataclasses
+import errno
 import logging
 import math
 import os
@@ -218,16 +219,31 @@ def _ports(cfg: Any) -> list[Finding]:
         try:
             sock.bind((host, port))
         except OSError as exc:
+            hint = " (is another seacue run using it?)" if exc.errno == errno.EADDRINUSE else ""
             out.append(
                 _err(
                     ("source.udp.listen",),
-                    f"cannot listen on {host}:{port}: {exc.strerror or exc} (is another "
-                    "seacue run using it?)",
+                    f"cannot listen on {host}:{port}: {exc.strerror or exc}{hint}",
                 )
             )
         finally:
             sock.close()
     spec = parse_url(cfg.link.url)
+    if spec["kind"] == "udp" and spec.get("bind") is not None:
+        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            sock.bind(tuple(spec["bind"]))
+        except OSError as exc:
+            bhost, bport = spec["bind"]
+            out.append(
+                _err(
+                    ("link.url",),
+                    f"cannot bind the rig link to {bhost}:{bport} (?bind= of {cfg.link.url}): "
+                    f"{exc.strerror or exc}",
+                )
+            )
+        finally:
+            sock.close()
     if spec["kind"] == "serial" and not spec["port"].startswith("loop://"):
         # Not opened: opening a serial port toggles DTR, which resets many microcontrollers.
         # A warning: a USB adapter appears when it is plugged in.

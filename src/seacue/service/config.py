@@ -310,8 +310,9 @@ def _source(doc: dict[str, Any], f: str) -> SourceSettings:
         raise ConfigError(f"{w}.ship.preset: {exc}") from None
     try:
         merged = Scenario.from_dict({**base.__dict__, **fields_}, f"{w}.ship")
-    except ConfigError as exc:
-        raise ConfigError(f"{w}.ship: {exc}") from None
+    except ConfigError as exc:  # named once: from_dict was told where
+        msg = str(exc)
+        raise ConfigError(msg if msg.startswith(w) else f"{w}.ship: {msg}") from None
     kw["scenario"] = merged
     udp = t.get("udp", {})
     if not isinstance(udp, dict):
