@@ -340,7 +340,8 @@ def washout_bounds(params: Any) -> tuple[list[float], list[str]]:
 
 def _reach(cfg: Any) -> list[tuple[str, float, str]]:
     """Per DOF and sign, the largest single-DOF pose both the washout and the workspace
-    allow: ``(name, signed value, what limits it)``."""
+    allow (the washout alone with ``limits.pose_limiter = false``): ``(name, signed value,
+    what limits it)``."""
     from seacue.platform.workspace import Workspace
 
     exc = Workspace(cfg.geometry, margin=cfg.limits.stroke_margin_m).excursions(tol=1e-5)
@@ -349,7 +350,7 @@ def _reach(cfg: Any) -> list[tuple[str, float, str]]:
     for i, name in enumerate(_POSE_NAMES):
         for k, sign in ((0, -1.0), (1, 1.0)):
             ws = abs(exc[name][k])
-            if bounds[i] < ws:
+            if bounds[i] < ws or not cfg.limits.pose_limiter:  # nothing else bounds it then
                 out.append((name, sign * bounds[i], f"the washout ({why[i]})"))
             else:
                 out.append((name, sign * ws, "the workspace (rig, limits.stroke_margin_m)"))
