@@ -17,6 +17,7 @@ anything moves.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from typing import Any
@@ -27,8 +28,9 @@ from numpy.typing import NDArray
 from seacue.errors import ConfigError, KinematicsError
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
+from seacue.service.runner import ServiceRunner
 
-__all__ = ["DOF_NAMES", "JogSource", "jog_cue", "jog_path"]
+__all__ = ["DOF_NAMES", "JogRunner", "JogSource", "jog_cue", "jog_path", "run_jog"]
 
 FloatArray = NDArray[np.float64]
 
@@ -171,3 +173,113 @@ def jog_cue(
                 f"jog: {what} leaves the codec's envelope at pose {np.round(q, 4).tolist()}"
             )
     return path
+
+
+def run_jog(
+    cfg: Any,
+    status: Callable[[str], None] | None = None,
+    cycles: int = 3,
+    transport: Any = None,
+    **jog_kw: Any,
+) -> dict[str, Any]:
+    """Run a jog: engage, soft start, ``cycles`` periods of the jog path, fade, park.
+
+    Parameters
+    ----------
+    cfg : ServiceConfig
+        The service config (its rig, link, limits and engage settings are used; its source
+        and washout are not).
+    status : callable, optional
+        Receives a line every ``cfg.status_interval_s`` with the commanded and measured
+        lengths side by side.
+    cycles : int
+        Periods of the sine to run (after the soft start).
+    transport : RigTransport, optional
+        Overrides the configured link (tests).
+    **jog_kw
+        ``dof`` and ``amplitude``, or ``actuator`` and ``amplitude_m``, and ``period_s``
+        (:func:`jog_path`).
+
+    Returns
+    -------
+    dict
+        The service summary plus ``jog``: what was asked, and per actuator the range of the
+        commanded and of the measured lengths [m] and the correlation of the two (a swapped
+        or reversed actuator shows as a range on the wrong actuator or a negative
+        correlation).
+
+    Raises
+    ------
+    ConfigError
+        If the amplitude leaves the workspace (nothing is sent then).
+    """
+    if not (isinstance(cycles, int) and 1 <= cycles <= 100):
+        raise ConfigError(f"jog: --cycles must be 1..100, got {cycles!r}")
+    period = float(jog_kw.get("period_s", 10.0))
+    duration = cfg.engage.soft_start_s + cycles * period
+    cfg = dataclasses.replace(cfg, duration_s=duration)
+    holder: dict[str, Callable[[float], FloatArray]] = {}
+
+    def cue(t: float) -> FloatArray:
+        return holder["path"](t)
+
+    runner = JogRunner(cfg, source=JogSource(), transport=transport, cue=cue)
+    try:
+        holder["path"] = jog_cue(cfg.geometry, runner.band, runner.pose_box, **jog_kw)
+        if status is not None:
+            runner.status_cb = lambda _line: status(runner.jog_line())
+        res = runner.run()
+    finally:
+        runner.transport.close()
+    res["jog"] = {**{k: v for k, v in jog_kw.items() if v is not None}, **runner.jog_report()}
+    res["jog"]["cycles"] = cycles
+    return res
+
+
+class JogRunner(ServiceRunner):
+    """A :class:`~seacue.service.runner.ServiceRunner` that also keeps the commanded and
+    measured lengths of every tick of the jog, for the side-by-side line and the report."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._cmd: list[FloatArray] = []
+        self._meas: list[FloatArray] = []
+
+    def tick(self, now: float, mono: float) -> Any:
+        sp = super().tick(now, mono)
+        st = self._last_status
+        if self.phase in ("soft_start", "running") and st is not None and st.lengths is not None:
+            self._cmd.append(self.session.sent.lengths.copy())
+            self._meas.append(np.asarray(st.lengths, dtype=np.float64))
+        return sp
+
+    def jog_line(self) -> str:
+        """Commanded and measured lengths side by side [m]."""
+        st = self._last_status
+        cmd = " ".join(f"{v:.4f}" for v in self.session.sent.lengths)
+        meas = "-"
+        if st is not None and st.lengths is not None:
+            meas = " ".join(f"{v:.4f}" for v in st.lengths)
+        return (
+            f"jog t {self._now:6.1f} s | {self.phase} | cue {self._fade.gain:.2f} | "
+            f"cmd {cmd} | measured {meas}"
+        )
+
+    def jog_report(self) -> dict[str, Any]:
+        """Per actuator: the range of the commanded and measured lengths [m], their
+        correlation (None for an actuator that did not move), the largest difference [m]."""
+        if len(self._cmd) < 3:
+            return {"samples": len(self._cmd)}
+        c = np.array(self._cmd)
+        m = np.array(self._meas)
+        corr: list[float | None] = []
+        for i in range(6):
+            moved = float(c[:, i].std()) > 1e-6 and float(m[:, i].std()) > 1e-6
+            corr.append(float(np.corrcoef(c[:, i], m[:, i])[0, 1]) if moved else None)
+        return {
+            "samples": len(c),
+            "commanded_range_m": (c.max(axis=0) - c.min(axis=0)).round(6).tolist(),
+            "measured_range_m": (m.max(axis=0) - m.min(axis=0)).round(6).tolist(),
+            "correlation": corr,
+            "largest_difference_m": float(np.abs(c - m).max()),
+        }

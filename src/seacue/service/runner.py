@@ -270,9 +270,7 @@ class ServiceRunner:
         )
         self._cue_fn = cue
         if cue is not None and source is None:
-            from seacue.service.jog import JogSource
-
-            source = JogSource()
+            raise ConfigError("a cue function needs its source (seacue.service.jog.JogSource)")
         self.source = source if source is not None else make_source(cfg.source, self.dt)
         if transport is None:
             link = open_transport(cfg.link.url)
@@ -537,6 +535,17 @@ class ServiceRunner:
         rl.velocity = gate.velocity.copy()
         self._last_safe = self.session.sent
         return self.session.sent
+
+    @property
+    def band(self) -> tuple[float, float]:
+        """The lengths the limits keep every actuator in [m] (the stroke less the margin,
+        narrowed to what the codec carries)."""
+        return (self._lo, self._hi)
+
+    @property
+    def pose_box(self) -> FloatArray | None:
+        """The codec's pose envelope the limits keep to (Moog DOF mode), (6, 2) [m, rad]."""
+        return None if self._box is None else self._box.copy()
 
     @property
     def phase(self) -> str:
