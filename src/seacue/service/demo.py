@@ -19,7 +19,7 @@ from seacue.errors import SeacueError
 from seacue.platform.mockproc import MockRigProcess
 from seacue.service.config import ServiceConfig, TelemetrySettings
 from seacue.service.runner import ServiceRunner
-from seacue.service.telemetry import plot_telemetry
+from seacue.service.telemetry import plot_telemetry, read_telemetry
 
 __all__ = ["demo_config", "run_demo"]
 
@@ -79,8 +79,9 @@ def run_demo(
     except ValueError:
         summary["mock_rig"] = None
     if out is not None:
-        runner.write_telemetry()
+        runner.write_telemetry()  # (closed by the run already; idempotent)
         png = out / "telemetry.png"
-        plot_telemetry(runner.telemetry.columns(), cfg.geometry.stroke, png)  # type: ignore[union-attr]
+        title = f"seacue demo ({duration_s:g} s at {rate_hz:g} Hz, mock rig)"
+        plot_telemetry(read_telemetry(telemetry), cfg.geometry.stroke, png, title)  # type: ignore[arg-type]
         summary["files"] = [str(telemetry), str(png)]
     return summary

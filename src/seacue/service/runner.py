@@ -65,7 +65,7 @@ from seacue.service.config import ServiceConfig
 from seacue.service.iothread import ThreadedSender
 from seacue.service.scheduler import FixedRateScheduler
 from seacue.service.sources import MotionSource, make_source
-from seacue.service.telemetry import TelemetryRecorder
+from seacue.service.telemetry import NO_FEEDBACK, open_telemetry
 
 __all__ = ["ExitCode", "ServiceRunner", "make_codec"]
 
@@ -196,8 +196,9 @@ class ServiceRunner:
         self.transport = transport
         self.status_cb = status
         self.keys = keys
-        cap = round(3600.0 * cfg.rate_hz)
-        self.telemetry = TelemetryRecorder(cap) if cfg.telemetry.file else None
+        # Opened (header written, the format's dependency imported) before anything is sent;
+        # raises ConfigError naming telemetry.file / telemetry.format.
+        self.telemetry = open_telemetry(cfg)
         self.stats = RunStats()
         self._lo = g.stroke[0] + margin
         self._hi = g.stroke[1] - margin
@@ -508,8 +509,11 @@ class ServiceRunner:
                             self.exit_code = ExitCode.NOT_PARKED
                         break
         finally:
-            self._restore_signals()
-            self.source.close()
+            try:
+                self.close_telemetry()  # before the signal handlers go: a Ctrl-C cannot cut it
+            finally:
+                self._restore_signals()
+                self.source.close()
         return self.summary()
 
     def _parked(self) -> bool:
@@ -527,17 +531,35 @@ class ServiceRunner:
         st = self._last_status
         sched = self.scheduler
         k = min(sched.ticks - 1, sched._compute.size - 1)
+        age = now - self._sample_t
+        age = age if age < math.inf else math.nan
+        # Placeholder values, until the runner tracks them itself: the phase from the session
+        # and the cue fade, the source's age as the input age, no gate or refusal reasons,
+        # the receiver's rejected count.
+        phase = self.session.phase
+        name = phase.value
+        if phase is Phase.RUNNING:
+            if self._stop_reason is not None:
+                name = Phase.PARK_FADE.value
+            elif self._fresh_engage:
+                name = Phase.SOFT_START.value
+        receiver = getattr(self.source, "receiver", None)
         self.telemetry.record(  # type: ignore[union-attr]
             now,
             self._sample,
-            now - self._sample_t,
+            age,
             self._fade.gain,
             sp.pose,
-            self.session.phase,
+            name,
             sp.lengths,
             None if st is None else st.lengths,
-            None if st is None else st.state,
-            sched._compute[k] * 1e6 if k >= 0 else float("nan"),
+            NO_FEEDBACK if st is None else st.state.name,
+            sched._compute[k] * 1e6 if k >= 0 else math.nan,
+            age,
+            getattr(self.source, "mode", self.source.name),
+            "",
+            "",
+            0 if receiver is None else receiver.rejected_total,
         )
 
     def status_line(self, now: float) -> str:
@@ -592,10 +614,15 @@ class ServiceRunner:
             "telemetry_overflow": 0 if self.telemetry is None else self.telemetry.overflow,
         }
 
+    def close_telemetry(self) -> None:
+        """Write the buffered telemetry rows and close the file (idempotent)."""
+        if self.telemetry is not None:
+            self.telemetry.close()
+
     def write_telemetry(self) -> str | None:
-        """Write the telemetry file (if configured); returns its path."""
-        if self.telemetry is None or not self.cfg.telemetry.file:
+        """Close the telemetry file (rows stream to it during the run); returns its path, or
+        None without telemetry."""
+        if self.telemetry is None:
             return None
-        header = [f"config {self.cfg.origin}:"] + [f"  {ln}" for ln in self.cfg.text.splitlines()]
-        self.telemetry.write(self.cfg.telemetry.file, self.cfg.telemetry.format, header)
-        return self.cfg.telemetry.file
+        self.close_telemetry()
+        return str(self.telemetry.path)
