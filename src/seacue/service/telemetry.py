@@ -494,7 +494,7 @@ def _read_stream(path: Path) -> tuple[list[str], dict[str, NDArray[Any]]]:
         try:
             for b in reader:
                 batches.append(b)
-        except pa.ArrowException:
+        except (pa.ArrowException, OSError):
             log.warning("%s: the last batch is incomplete (the run was cut): skipped", path)
     table = pa.Table.from_batches(batches, schema=schema)
     return _meta_header(schema), _table_columns(table)
@@ -528,7 +528,7 @@ def _read_csv(path: Path) -> tuple[list[str], dict[str, NDArray[Any]]]:
     header: list[str] = []
     k = 0
     while k < len(lines) and lines[k].startswith("#"):
-        header.append(lines[k][1:].strip())
+        header.append(lines[k][2:] if lines[k].startswith("# ") else lines[k][1:])
         k += 1
     if k == len(lines):
         raise SeacueError(f"{path}: no column row found")
@@ -619,7 +619,7 @@ def recover_parquet(path: str | Path) -> int:
                         out.write_table(pa.Table.from_batches(pending, schema=reader.schema))
                         n += size
                         pending, size = [], 0
-            except pa.ArrowException:
+            except (pa.ArrowException, OSError):
                 log.warning("%s: the last batch is incomplete (the run was cut): skipped", src)
             if pending or n == 0:
                 out.write_table(pa.Table.from_batches(pending, schema=reader.schema))
