@@ -13,6 +13,7 @@ from seacue.motion import VehicleMotion
 from seacue.service.config import ServiceConfig, SourceSettings
 from seacue.service.runner import ServiceRunner
 from seacue.service.sources import ReplaySource, make_source
+from seacue.service.telemetry import read_telemetry
 
 DATA = Path(__file__).parent.parent / "data"
 
@@ -63,7 +64,7 @@ def test_real_vessel_imu_log_through_the_service(tmp_path, service_tools):
     assert res["stop_reason"] == "end of replay" and res["exit_code"] == 0
     assert res["phases"][-1] == "parked" and res["held_unsafe"] == 0
     assert res["source"]["kind"] == "replay" and res["source"]["samples"] > 100
-    c = runner.telemetry.columns()
+    c = read_telemetry(cfg.telemetry.file)
     running = c["cue_gain"] > 0.99
     # The steady port turn heels the vessel; the attitude channel reproduces its roll.
     ship_roll = c["roll"][running]

@@ -15,14 +15,13 @@ import pytest
 
 from seacue.motion import read_columns_csv
 from seacue.platform import StewartGeometry
-from seacue.platform.codec import Phase
 from seacue.platform.mockproc import MockRigProcess
 from seacue.service.motioninput import encode_motion
-from seacue.service.telemetry import PHASE_CODES
+from seacue.service.telemetry import read_telemetry
 
 pytestmark = pytest.mark.slow
 GEOM = StewartGeometry.default()
-RUNNING = PHASE_CODES[Phase.RUNNING]
+RUNNING = "running"
 
 
 def _finish(proc, timeout=30.0):
@@ -73,7 +72,7 @@ def test_input_stops_fades_resumes_and_sigterm_parks(tmp_path, service_tools):
     # The rig never timed out: one engagement, one park, no timeout fault.
     mock = json.loads(rig.stdout)
     assert mock["states"] == ["PARKED", "ENGAGING", "ENGAGED", "PARKING", "PARKED"]
-    c = read_columns_csv(tele)
+    c = read_telemetry(tele)
     t, gain, age, phase = c["t"], c["cue_gain"], c["source_age"], c["phase"]
     assert np.all(phase[(t > 2.0) & (t < t[-1] - 1.5)] == RUNNING)
     stale = age > 0.25 + 0.5 + 0.05  # stale limit, plus the 0.5 s fade, plus scheduling slack
@@ -196,7 +195,7 @@ def test_malformed_and_nonfinite_input_is_counted_never_applied(tmp_path, servic
     # Each bad datagram once per round, five rounds: counted by reason (the NaN frame carries
     # a huge seq but is refused before its seq is looked at, so later frames stay valid).
     assert rejected == {"size": 5, "nonfinite": 5, "crc": 5, "json": 5}
-    c = read_columns_csv(tele)
+    c = read_telemetry(tele)
     inputs = np.column_stack([c[k] for k in ("f_x", "f_y", "f_z")])
     got = inputs[~np.isnan(inputs[:, 0])]
     assert got.size and np.all(np.isfinite(got))
