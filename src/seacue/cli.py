@@ -447,16 +447,25 @@ def _add_washout(sub: argparse._SubParsersAction) -> None:
     q.set_defaults(handler=_cmd_washout_plot)
 
 
-def _washout_table(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+def _washout_table(args: argparse.Namespace) -> tuple[dict[str, Any], str, str]:
+    """The ``[washout]`` table, where it came from (for errors) and its name (for titles)."""
     from seacue.configtools import load_toml
+    from seacue.cueing.presets import CLASSICAL_PRESETS
+    from seacue.errors import ConfigError
 
     if args.params:
         doc = load_toml(args.params)
         table = doc.get("washout")
         if not isinstance(table, dict):
             raise SeacueError(f"{args.params}: no [washout] table")
-        return table, f"{args.params}: washout"
-    return ({"preset": args.preset} if args.preset else {}), "--preset"
+        preset = table.get("preset", "ship")
+        return table, f"{args.params}: washout", f"{args.params} (preset {preset})"
+    name = args.preset or "ship"
+    if name not in CLASSICAL_PRESETS:
+        raise ConfigError(
+            f"--preset: unknown preset {name!r}; valid: {', '.join(CLASSICAL_PRESETS)}"
+        )
+    return {"preset": name}, "--preset", f"preset {name}"
 
 
 def _cmd_washout_plot(args: argparse.Namespace) -> int:
@@ -465,18 +474,20 @@ def _cmd_washout_plot(args: argparse.Namespace) -> int:
 
     if not (1.0 <= args.rate <= 2000.0):
         raise SeacueError(f"--rate must be in [1, 2000] Hz, got {args.rate}")
-    table, where = _washout_table(args)
-    res = plot_washout(washout_from_table(table, 1.0 / args.rate, where), args.out)
+    table, where, name = _washout_table(args)
+    res = plot_washout(washout_from_table(table, 1.0 / args.rate, where), args.out, name)
     if args.json:
         _print_json(res)
     else:
+        print(f"washout {name}")
         for f in res["files"]:
             print(f"wrote {f}")
-        for name, axes in res["at_10s_period"].items():
+        # Only the channels the set has (the flight set has no attitude channel).
+        for ch, axes in res["at_10s_period"].items():
             txt = ", ".join(
                 f"{ax} {v['gain']:.2f} / {v['phase_deg']:+.0f} deg" for ax, v in axes.items()
             )
-            print(f"  {name} at a 10 s period: {txt}")
+            print(f"  {ch} at a 10 s period: {txt}")
     return 0
 
 
