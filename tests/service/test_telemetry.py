@@ -296,3 +296,30 @@ def test_the_run_closes_telemetry_before_restoring_signal_handlers(tmp_path, mon
         "PARKING",
     }
     assert runner.write_telemetry() == cfg.telemetry.file  # closed already: idempotent
+
+
+def test_telemetry_plot_gives_the_cue_gain_its_own_axis(tmp_path):
+    pytest.importorskip("matplotlib")
+    from seacue.service.telemetry import plot_telemetry
+
+    path = tmp_path / "t.csv"
+    w = TelemetryWriter(path, "csv", header_lines())
+    phases = ["engaging"] * 50 + ["soft_start"] * 100 + ["running"] * 200 + ["park_fade"] * 50
+    for k, ph in enumerate(phases):
+        w.add(_row(k * 0.01, phase=ph))
+    w.close()
+    png = tmp_path / "t.png"
+    fig = plot_telemetry(read_telemetry(path), GEOM.stroke, png, "test run")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert fig._suptitle.get_text().startswith("test run: telemetry over 4.0 s")
+    att, gain, pos, lengths = fig.axes
+    assert att.get_ylabel() == "angle [deg]" and gain.get_ylabel() == "cue gain [0-1]"
+    assert pos.get_ylabel() == "position [m]" and lengths.get_ylabel() == "actuator length [m]"
+    assert lengths.get_xlabel() == "time [s]"
+    names = [t.get_text() for t in att.get_legend().get_texts()]
+    assert names == ["ship roll", "platform roll", "ship pitch", "platform pitch"]  # no gain
+    names = [t.get_text() for t in gain.get_legend().get_texts()]
+    assert names == ["phase engaging", "phase soft_start", "phase park_fade", "cue gain"]
+    for a in fig.axes:
+        assert a.get_title()
+    assert "stroke limits" in [t.get_text() for t in lengths.get_legend().get_texts()]
