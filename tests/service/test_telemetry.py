@@ -145,11 +145,11 @@ def test_a_2000_hz_writer_keeps_its_buffer_bounded(tmp_path):
 def test_a_write_error_is_counted_and_the_loop_goes_on(tmp_path, caplog):
     w = TelemetryWriter(tmp_path / "t.csv", "csv", header_lines(), flush_s=0.1)
 
-    def full_disk(rows):
+    def full_disk():
         raise OSError(28, "No space left on device")
 
     w.add(_row(0.0))
-    w._sink.write_rows = full_disk
+    w._sink.write = full_disk
     for k in range(1, 50):
         w.add(_row(k * 0.01))  # never raises
     w.close()

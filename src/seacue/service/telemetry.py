@@ -132,7 +132,11 @@ def header_lines(origin: str = "", config_text: str = "") -> list[str]:
 
 
 class _Sink(Protocol):
-    def write_rows(self, rows: list[tuple[Any, ...]]) -> None: ...
+    held: int
+
+    def add(self, row: tuple[Any, ...]) -> None: ...
+    def write(self) -> None: ...
+    def discard(self) -> None: ...
     def close(self, rows: int) -> None: ...
 
 
@@ -154,6 +158,9 @@ def _import_pyarrow() -> Any:
 
 
 class _CsvSink:
+    """CSV: each row is formatted when it is added (one C-level ``%`` per tick, a steady cost
+    instead of a burst at the write); a write is one ``write`` of the joined lines."""
+
     def __init__(self, path: Path, header: Sequence[str]) -> None:
         try:
             self.fh = open(path, "w", encoding="utf-8", newline="")
@@ -161,15 +168,25 @@ class _CsvSink:
             raise _config_error("file", path, f"cannot write the telemetry file: {exc}") from None
         self.fh.write("".join(f"# {ln}\n" for ln in header) + ",".join(COLUMNS) + "\n")
         self.fh.flush()
+        self._lines: list[str] = []
+        self.held = 0
 
-    def write_rows(self, rows: list[tuple[Any, ...]]) -> None:
-        fmt = _CSV_FMT
+    def add(self, row: tuple[Any, ...]) -> None:
         try:
-            text = "".join([fmt % r for r in rows])
-        except (TypeError, ValueError):  # a value of the wrong type: format row by row
-            text = "".join(_csv_line(r) for r in rows)
+            self._lines.append(_CSV_FMT % row)
+        except (TypeError, ValueError):  # a value of the wrong type: coerce it
+            self._lines.append(_csv_line(row))
+        self.held += 1
+
+    def write(self) -> None:
+        text = "".join(self._lines)
+        self.discard()
         self.fh.write(text)
         self.fh.flush()
+
+    def discard(self) -> None:
+        self._lines = []
+        self.held = 0
 
     def close(self, rows: int) -> None:
         self.fh.write(f"# end of telemetry: {rows} rows\n")
@@ -238,18 +255,41 @@ class _ArrowSink:
             raise _config_error("file", path, f"cannot write the telemetry file: {exc}") from None
         self.writer = pa.ipc.new_stream(self.fh, self.schema)
         self.fh.flush()
+        self._pending: list[tuple[Any, ...]] = []
+        self._batches: list[Any] = []
+        self.held = 0
 
-    def write_rows(self, rows: list[tuple[Any, ...]]) -> None:
+    def add(self, row: tuple[Any, ...]) -> None:
+        self._pending.append(row)
+        self.held += 1
+
+    def _convert(self) -> None:
+        """The pending rows as one record batch (at the write: the cost is mostly per column,
+        about 10 us each here, so converting fewer rows at a time would cost more)."""
         pa = self.pa
-        cols = list(zip(*rows, strict=True))
+        rows, self._pending = self._pending, []
+        if not rows:
+            return
         try:
-            arrays = [pa.array(c, type=t) for c, t in zip(cols, self._types, strict=True)]
-        except (TypeError, ValueError, pa.ArrowException):
-            rows = [_coerce(r) for r in rows]
             cols = list(zip(*rows, strict=True))
             arrays = [pa.array(c, type=t) for c, t in zip(cols, self._types, strict=True)]
-        self.writer.write_batch(pa.RecordBatch.from_arrays(arrays, schema=self.schema))
+        except (TypeError, ValueError, pa.ArrowException):  # a value of the wrong type
+            cols = list(zip(*[_coerce(r) for r in rows], strict=True))
+            arrays = [pa.array(c, type=t) for c, t in zip(cols, self._types, strict=True)]
+        self._batches.append(pa.RecordBatch.from_arrays(arrays, schema=self.schema))
+
+    def write(self) -> None:
+        self._convert()
+        table = self.pa.Table.from_batches(self._batches, schema=self.schema).combine_chunks()
+        self.discard()
+        for batch in table.to_batches():  # one message per write
+            self.writer.write_batch(batch)
         self.fh.flush()
+
+    def discard(self) -> None:
+        self._pending = []
+        self._batches = []
+        self.held = 0
 
     def close(self, rows: int) -> None:
         self.writer.close()
@@ -316,7 +356,6 @@ class TelemetryWriter:
             raise ConfigError(f"telemetry.format: {fmt!r} is not one of csv, parquet")
         self.flush_s = float(flush_s)
         self.max_rows = max(1, int(max_rows))
-        self._buf: list[tuple[Any, ...]] = []
         self._next_flush = -math.inf
         #: rows written to the file
         self.rows = 0
@@ -329,16 +368,34 @@ class TelemetryWriter:
     @property
     def buffered(self) -> int:
         """Rows held in memory, not yet written."""
-        return len(self._buf)
+        return self._sink.held
 
     def add(self, row: tuple[Any, ...]) -> None:
         """Append one row: values in :data:`COLUMNS` order, Python floats, ints and strings
         (``row[0]`` is the tick time [s])."""
-        buf = self._buf
-        buf.append(row)
-        if row[0] >= self._next_flush or len(buf) >= self.max_rows:
+        if self.error is not None or self.closed:
+            self.overflow += 1
+            return
+        sink = self._sink
+        held = sink.held
+        try:
+            sink.add(row)
+        except Exception as exc:  # never into the real-time loop: count what is lost
+            self._fail(exc, held + 1)
+            return
+        if row[0] >= self._next_flush or sink.held >= self.max_rows:
             self.flush()
             self._next_flush = row[0] + self.flush_s
+
+    def _fail(self, exc: Exception, lost: int) -> None:
+        self.error = f"{type(exc).__name__}: {exc}"
+        self.overflow += lost
+        self._sink.discard()
+        log.error(
+            "telemetry %s: writing failed (%s); later rows are counted, not written",
+            self.path,
+            self.error,
+        )
 
     def record(
         self,
@@ -389,23 +446,14 @@ class TelemetryWriter:
 
     def flush(self) -> None:
         """Write the buffered rows and flush the file."""
-        rows, self._buf = self._buf, []
-        if not rows:
-            return
-        if self.error is not None or self.closed:
-            self.overflow += len(rows)
+        n = self._sink.held
+        if n == 0 or self.error is not None or self.closed:
             return
         try:
-            self._sink.write_rows(rows)
-            self.rows += len(rows)
+            self._sink.write()
+            self.rows += n
         except Exception as exc:  # a full disk must not stop the loop: count what is lost
-            self.error = f"{type(exc).__name__}: {exc}"
-            self.overflow += len(rows)
-            log.error(
-                "telemetry %s: writing failed (%s); later rows are counted, not written",
-                self.path,
-                self.error,
-            )
+            self._fail(exc, n)
 
     def close(self) -> None:
         """Write what is buffered and close the file (Parquet: convert the stream). Idempotent."""
