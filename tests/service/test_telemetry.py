@@ -323,3 +323,42 @@ def test_telemetry_plot_gives_the_cue_gain_its_own_axis(tmp_path):
     for a in fig.axes:
         assert a.get_title()
     assert "stroke limits" in [t.get_text() for t in lengths.get_legend().get_texts()]
+
+
+def test_a_crash_in_the_loop_keeps_every_row_recorded(tmp_path, service_tools):
+    import time
+
+    base = ServiceConfig()
+    cfg = replace(
+        _cfg(tmp_path, rate_hz=50.0),
+        status_interval_s=0.0,
+        engage=replace(base.engage, soft_start_s=0.2),
+    )
+    runner = ServiceRunner(
+        cfg, source=SteadySource(), transport=service_tools.InProcessRig(clock=time.monotonic)
+    )
+
+    class Broken:
+        """A washout stage that fails on its 20th step."""
+
+        def __init__(self, inner):
+            self.inner, self.k = inner, 0
+
+        def reset(self):
+            self.inner.reset()
+
+        def step(self, f, w, euler=None):
+            self.k += 1
+            if self.k == 20:
+                raise RuntimeError("stage failed")
+            return self.inner.step(f, w, euler)
+
+    runner.washout = Broken(runner.washout)
+    with pytest.raises(RuntimeError, match="stage failed"):
+        runner.run()
+    # Every tick before the failing one is in the file, and the file was closed (the failing
+    # tick itself recorded nothing: it raised before its row).
+    text = (tmp_path / "t.csv").read_text()
+    c = read_telemetry(tmp_path / "t.csv")
+    assert c["t"].size == runner.stats.ticks and text.endswith(f"{runner.stats.ticks} rows\n")
+    assert c["phase"][-1] in ("soft_start", "running")
