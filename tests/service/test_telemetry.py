@@ -228,7 +228,7 @@ def test_a_cut_parquet_run_is_readable_and_recoverable(tmp_path):
     with pytest.raises(ConfigError, match="earlier run that did not finish"):
         TelemetryWriter(path, "parquet", header_lines())
     out = subprocess.run(
-        [sys.executable, "-m", "seacue.service.telemetry", "recover", str(path)],
+        [sys.executable, "-m", "seacue.service.recover", str(path)],
         capture_output=True,
         text=True,
         timeout=60,

@@ -131,7 +131,7 @@ def test_kill9_loses_at_most_flush_s_of_parquet_rows(tmp_path, service_tools):
     assert not tele.exists() and stream.exists()  # killed before the conversion
     _check(tele, tele, kill_t, writes, "svc.toml")  # read from the stream
     out = subprocess.run(
-        [sys.executable, "-m", "seacue.service.telemetry", "recover", str(tele)],
+        [sys.executable, "-m", "seacue.service.recover", str(tele)],
         capture_output=True,
         text=True,
         timeout=60,

@@ -8,10 +8,11 @@ pose_yaw`` [rad] (before the actuator rate limiter, whose output is the lengths)
 (one of :data:`PHASES`); commanded lengths ``cmd_l1..cmd_l6`` [m]; from the newest rig
 feedback ``fb_l1..fb_l6`` [m] (NaN before the first) and ``rig_state`` (a
 :class:`~seacue.platform.codec.StatusState` name, ``"NONE"`` before the first feedback);
-``compute_us`` [us], the tick's compute time; ``input_age`` [s], the age of the newest accepted
-input sample; ``input_mode`` (one of :data:`INPUT_MODES`); ``gate`` (the last gate's
-interventions this tick, reasons joined by ``+``, ``""`` if none); ``refusal`` (the codec's
-refusal reason this tick, ``""`` if none); ``input_rejected`` (rejected input samples so far).
+``compute_us`` [us], the previous tick's compute time; ``input_age`` [s], the age of the
+newest accepted input sample; ``input_mode`` (one of :data:`INPUT_MODES`); ``gate`` (the last
+gate's interventions this tick, reasons joined by ``+``, ``""`` if none); ``refusal`` (the
+codec's refusal reason this tick, ``""`` if none); ``input_rejected`` (rejected input samples
+so far).
 
 Streaming (:class:`TelemetryWriter`): the file is opened, and its header written, when the
 writer is made, so that a bad path or a missing dependency is found before the rig is driven.
@@ -31,7 +32,7 @@ last write, or when it is full. Memory does not grow with the run's length.
   ``FILE`` (row groups of up to :data:`PARQUET_ROW_GROUP` rows, read batch by batch, so the
   conversion's memory is bounded too) and removes ``FILE.arrows``. After a kill,
   :func:`read_telemetry` reads ``FILE.arrows`` when ``FILE`` is missing, and
-  ``python -m seacue.service.telemetry recover FILE`` (:func:`recover_parquet`) converts it.
+  ``python -m seacue.service.recover FILE`` (:func:`recover_parquet`) converts it.
   A run refuses to start while ``FILE.arrows`` holds rows of an earlier run.
 
 The header (``#`` lines for CSV; key ``seacue`` of the schema metadata for Arrow and Parquet)
@@ -44,7 +45,6 @@ from __future__ import annotations
 import logging
 import math
 import os
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Protocol
@@ -243,7 +243,7 @@ class _ArrowSink:
                 "file",
                 self.staging,
                 "holds the rows of an earlier run that did not finish: convert it with "
-                f"`python -m seacue.service.telemetry recover {path}` or delete it",
+                f"`python -m seacue.service.recover {path}` or delete it",
             )
         if path.is_dir():
             raise _config_error("file", path, "is a directory")
@@ -789,23 +789,3 @@ def plot_telemetry(
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return fig
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m seacue.service.telemetry recover FILE``: convert the Arrow stream of a cut
-    Parquet run (``FILE.arrows``) to ``FILE``."""
-    args = list(sys.argv[1:] if argv is None else argv)
-    if len(args) != 2 or args[0] != "recover":
-        print("usage: python -m seacue.service.telemetry recover FILE.parquet", file=sys.stderr)
-        return 2
-    try:
-        n = recover_parquet(args[1])
-    except (SeacueError, OSError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    print(f"wrote {args[1]}: {n} rows")
-    return 0
-
-
-if __name__ == "__main__":  # pragma: no cover - exercised through a subprocess in the tests
-    sys.exit(main())
