@@ -64,6 +64,19 @@ class RecordingTransport:
         pass
 
 
+def _tolerant_rig(service_tools):
+    """The in-process mock rig on the monotonic clock, with a 2 s command timeout instead of
+    0.2 s: these tests are about the telemetry, and on a loaded machine a stall of the test
+    process longer than 0.2 s would otherwise fault the rig."""
+    import time
+
+    from seacue.platform.mockrig import MockRig, MockRigParams
+
+    link = service_tools.InProcessRig(clock=time.monotonic)
+    link.rig = MockRig(GEOM, MockRigParams(ramp_speed=1.0, timeout_s=2.0), link.now)
+    return link
+
+
 def _row(t, phase="running", gate="", refusal="", rejected=0):
     """A row in COLUMNS order with values that depend on t (to check round trips)."""
     vals = [t] + [math.sin(t + i) for i in range(17)]
@@ -249,11 +262,8 @@ def test_the_run_closes_telemetry_before_restoring_signal_handlers(tmp_path, mon
         status_interval_s=0.0,
         engage=replace(base.engage, soft_start_s=0.2, park_fade_s=0.2),
     )
-    import time
 
-    runner = ServiceRunner(
-        cfg, source=SteadySource(), transport=service_tools.InProcessRig(clock=time.monotonic)
-    )
+    runner = ServiceRunner(cfg, source=SteadySource(), transport=_tolerant_rig(service_tools))
     events = []
     close = runner.telemetry.close
     real_signal = signal.signal
@@ -326,7 +336,6 @@ def test_telemetry_plot_gives_the_cue_gain_its_own_axis(tmp_path):
 
 
 def test_a_crash_in_the_loop_keeps_every_row_recorded(tmp_path, service_tools):
-    import time
 
     base = ServiceConfig()
     cfg = replace(
@@ -334,9 +343,7 @@ def test_a_crash_in_the_loop_keeps_every_row_recorded(tmp_path, service_tools):
         status_interval_s=0.0,
         engage=replace(base.engage, soft_start_s=0.2),
     )
-    runner = ServiceRunner(
-        cfg, source=SteadySource(), transport=service_tools.InProcessRig(clock=time.monotonic)
-    )
+    runner = ServiceRunner(cfg, source=SteadySource(), transport=_tolerant_rig(service_tools))
 
     class Broken:
         """A washout stage that fails on its 20th step."""
@@ -362,3 +369,20 @@ def test_a_crash_in_the_loop_keeps_every_row_recorded(tmp_path, service_tools):
     c = read_telemetry(tmp_path / "t.csv")
     assert c["t"].size == runner.stats.ticks and text.endswith(f"{runner.stats.ticks} rows\n")
     assert c["phase"][-1] in ("soft_start", "running")
+
+
+def test_a_value_of_the_wrong_kind_is_recorded_as_nan_never_raised(tmp_path, caplog):
+    path = tmp_path / "t.csv"
+    w = TelemetryWriter(path, "csv", header_lines())
+    ok = np.ones(6)
+    # A pose that is not an array and a count that is not a number: the tick goes on.
+    w.record(0.0, None, 0.0, 1.0, None, "running", [1.0] * 6, ok, "ENGAGED", 5.0, 0.0,
+             "hold", "", "", "many")  # fmt: skip
+    w.record(0.01, None, 0.0, 1.0, ok * 0.1, "running", ok, ok, "ENGAGED", 5.0, 0.0,
+             "hold", "", "", 2)  # fmt: skip
+    w.close()
+    c = read_telemetry(path)
+    assert c["t"].tolist() == [0.0, 0.01] and w.overflow == 0
+    assert np.isnan(c["pose_x"][0]) and c["pose_x"][1] == 0.1
+    assert c["cmd_l1"][0] == 1.0 and c["input_rejected"].tolist() == [-1, 2]
+    assert "recorded as nan" in caplog.text

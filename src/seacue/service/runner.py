@@ -544,6 +544,7 @@ class ServiceRunner:
             elif self._fresh_engage:
                 name = Phase.SOFT_START.value
         receiver = getattr(self.source, "receiver", None)
+        src_name = self.source.name
         self.telemetry.record(  # type: ignore[union-attr]
             now,
             self._sample,
@@ -556,7 +557,7 @@ class ServiceRunner:
             NO_FEEDBACK if st is None else st.state.name,
             sched._compute[k] * 1e6 if k >= 0 else math.nan,
             age,
-            getattr(self.source, "mode", self.source.name),
+            getattr(self.source, "mode", None) or ("hold" if src_name == "udp" else src_name),
             "",
             "",
             0 if receiver is None else receiver.rejected_total,

@@ -297,6 +297,22 @@ class _ArrowSink:
         recover_parquet(self.path)
 
 
+def _floats(values: Any, n: int) -> list[float]:
+    """``n`` floats from ``values`` (``nan`` where a value is missing or not a number)."""
+    try:
+        out = [float(v) for v in values]
+    except (TypeError, ValueError):
+        return [math.nan] * n
+    return (out + [math.nan] * n)[:n]
+
+
+def _int(value: Any) -> int:
+    try:
+        return int(value)
+    except (TypeError, ValueError, OverflowError):
+        return -1
+
+
 def _coerce(row: Sequence[Any]) -> tuple[Any, ...]:
     out: list[Any] = []
     for name, v in zip(COLUMNS, row, strict=True):
@@ -364,6 +380,7 @@ class TelemetryWriter:
         #: the write error that stopped the telemetry, if any
         self.error: str | None = None
         self.closed = False
+        self._coerced = False
 
     @property
     def buffered(self) -> int:
@@ -415,17 +432,19 @@ class TelemetryWriter:
         refusal: str,
         input_rejected: int,
     ) -> None:
-        """Record one tick (units as in :data:`COLUMNS`; arrays are copied as floats)."""
-        if sample is None:
-            s: tuple[float, ...] = _NAN3 * 3
-        else:
-            s = (*sample[0].tolist(), *sample[1].tolist(), *sample[2].tolist())
-        if gate and ("," in gate or "\n" in gate or '"' in gate):
-            gate = gate.translate(_UNSAFE)
-        if refusal and ("," in refusal or "\n" in refusal or '"' in refusal):
-            refusal = refusal.translate(_UNSAFE)
-        self.add(
-            (
+        """Record one tick (units as in :data:`COLUMNS`; arrays are copied as floats). Never
+        raises: a value of the wrong kind is recorded as ``nan`` (``""`` for a string, -1
+        for the count) and logged once."""
+        try:
+            if sample is None:
+                s: tuple[float, ...] = _NAN3 * 3
+            else:
+                s = (*sample[0].tolist(), *sample[1].tolist(), *sample[2].tolist())
+            if gate and ("," in gate or "\n" in gate or '"' in gate):
+                gate = gate.translate(_UNSAFE)
+            if refusal and ("," in refusal or "\n" in refusal or '"' in refusal):
+                refusal = refusal.translate(_UNSAFE)
+            row = (
                 float(t),
                 *s,
                 float(source_age),
@@ -442,7 +461,30 @@ class TelemetryWriter:
                 refusal,
                 int(input_rejected),
             )
-        )
+        except Exception as exc:
+            if not self._coerced:
+                log.warning("telemetry: a value of the wrong kind (%s): recorded as nan", exc)
+                self._coerced = True
+            f = _floats
+            samp = (None, None, None) if sample is None else tuple(sample)
+            row = (
+                *f((t,), 1),
+                *f(samp[0], 3),
+                *f(samp[1], 3),
+                *f(samp[2], 3),
+                *f((source_age, cue_gain), 2),
+                *f(pose, 6),
+                str(phase),
+                *f(lengths, 6),
+                *f(fb_lengths, 6),
+                str(rig_state),
+                *f((compute_us, input_age), 2),
+                str(input_mode),
+                str(gate).translate(_UNSAFE),
+                str(refusal).translate(_UNSAFE),
+                _int(input_rejected),
+            )
+        self.add(row)
 
     def flush(self) -> None:
         """Write the buffered rows and flush the file."""
