@@ -67,7 +67,7 @@ from seacue.service.config import ServiceConfig
 from seacue.service.iothread import ThreadedSender
 from seacue.service.scheduler import FixedRateScheduler
 from seacue.service.sources import MotionSource, make_source
-from seacue.service.telemetry import TelemetryRecorder
+from seacue.service.telemetry import NO_FEEDBACK, open_telemetry
 
 __all__ = ["ExitCode", "ServiceRunner", "make_codec"]
 
@@ -268,6 +268,10 @@ class ServiceRunner:
             gate=self.gate,
             following=following,
         )
+        # Opened (header written, the format's dependency imported) before the source and the
+        # link, and so before anything is sent; raises ConfigError naming telemetry.file /
+        # telemetry.format.
+        self.telemetry = open_telemetry(cfg)
         self._cue_fn = cue
         if cue is not None and source is None:
             raise ConfigError("a cue function needs its source (seacue.service.jog.JogSource)")
@@ -284,8 +288,6 @@ class ServiceRunner:
             self._framer = NativeStreamDecoder(FEEDBACK_MAGIC, getattr(self.codec, "key", None))
         self.status_cb = status
         self.keys = keys
-        cap = round(3600.0 * cfg.rate_hz)
-        self.telemetry = TelemetryRecorder(cap) if cfg.telemetry.file else None
         self.stats = RunStats()
         capacity = round(max(cfg.duration_s, 60.0) * cfg.rate_hz) + 1
         self.scheduler = FixedRateScheduler(cfg.rate_hz, min(capacity, 10_000_000))
@@ -757,8 +759,11 @@ class ServiceRunner:
                             self.exit_code = ExitCode.NOT_PARKED
                         break
         finally:
-            self._restore_signals()
-            self.source.close()
+            try:
+                self.close_telemetry()  # before the signal handlers go: a Ctrl-C cannot cut it
+            finally:
+                self._restore_signals()
+                self.source.close()
         if self.exit_code == ExitCode.OK and self._all_input_rejected():
             log.error(
                 "no input sample was accepted (%d rejected: %s): nothing was cued",
@@ -806,17 +811,27 @@ class ServiceRunner:
         st = self._last_status
         sched = self.scheduler
         k = min(sched.ticks - 1, sched._compute.size - 1)
+        age = now - self._sample_t
+        age = age if age < math.inf else math.nan
+        input_age = self._source_age(now, sched._t0 + now)
+        rejected = getattr(self.source, "rejected", None)
+        n_rejected = (sum(rejected.values()) if rejected else 0) + self.stats.washout_resets
         self.telemetry.record(  # type: ignore[union-attr]
             now,
             self._sample,
-            now - self._sample_t,
+            age,
             self._fade.gain,
             sp.pose,
-            self.session.phase,
+            self.phase,
             sp.lengths,
             None if st is None else st.lengths,
-            None if st is None else st.state,
-            sched._compute[k] * 1e6 if k >= 0 else float("nan"),
+            NO_FEEDBACK if st is None else st.state.name,
+            sched._compute[k] * 1e6 if k >= 0 else math.nan,
+            input_age if input_age < math.inf else math.nan,
+            getattr(self.source, "mode", None) or self.source.name,
+            self.session.intervention,
+            self.session.refusal,
+            n_rejected,
         )
 
     def status_line(self, now: float) -> str:
@@ -908,10 +923,15 @@ class ServiceRunner:
             "telemetry_overflow": 0 if self.telemetry is None else self.telemetry.overflow,
         }
 
+    def close_telemetry(self) -> None:
+        """Write the buffered telemetry rows and close the file (idempotent)."""
+        if self.telemetry is not None:
+            self.telemetry.close()
+
     def write_telemetry(self) -> str | None:
-        """Write the telemetry file (if configured); returns its path."""
-        if self.telemetry is None or not self.cfg.telemetry.file:
+        """Close the telemetry file (rows stream to it during the run); returns its path, or
+        None without telemetry."""
+        if self.telemetry is None:
             return None
-        header = [f"config {self.cfg.origin}:"] + [f"  {ln}" for ln in self.cfg.text.splitlines()]
-        self.telemetry.write(self.cfg.telemetry.file, self.cfg.telemetry.format, header)
-        return self.cfg.telemetry.file
+        self.close_telemetry()
+        return str(self.telemetry.path)
