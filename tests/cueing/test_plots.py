@@ -112,5 +112,5 @@ def test_cli_prints_only_the_channels_of_the_set(tmp_path, capsys):
     assert "attitude" not in out and "rate at a 10 s period: roll" in out
     assert main(["washout", "plot", "--preset", "nope", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
-    assert "--preset: unknown preset 'nope'; valid: ship, ship-classical, flight" in err
+    assert "--preset: invalid choice: 'nope'" in err and "'ship-classical', 'flight'" in err
     assert "--preset.preset" not in err

@@ -361,14 +361,16 @@ def test_a_crash_in_the_loop_keeps_every_row_recorded(tmp_path, service_tools):
             return self.inner.step(f, w, euler)
 
     runner.washout = Broken(runner.washout)
-    with pytest.raises(RuntimeError, match="stage failed"):
-        runner.run()
-    # Every tick before the failing one is in the file, and the file was closed (the failing
-    # tick itself recorded nothing: it raised before its row).
+    res = runner.run()  # the failure fades to neutral and parks; it does not escape
+    assert res["exit_code"] == 3 and res["error"] == "RuntimeError: stage failed"
+    # Every tick is in the file, the failing one included (it records the last safe
+    # setpoint), through the park, and the file was closed.
+    rows = runner.stats.ticks + runner.stats.errors
     text = (tmp_path / "t.csv").read_text()
     c = read_telemetry(tmp_path / "t.csv")
-    assert c["t"].size == runner.stats.ticks and text.endswith(f"{runner.stats.ticks} rows\n")
-    assert c["phase"][-1] in ("soft_start", "running")
+    assert runner.stats.errors == 1
+    assert c["t"].size == rows and text.endswith(f"{rows} rows\n")
+    assert c["phase"][-1] == "parked" and "park_fade" in set(c["phase"])
 
 
 def test_a_value_of_the_wrong_kind_is_recorded_as_nan_never_raised(tmp_path, caplog):

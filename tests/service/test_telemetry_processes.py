@@ -152,7 +152,8 @@ def test_unwritable_telemetry_path_exits_2_and_sends_nothing(tmp_path, service_t
     svc = service_tools.start_service(cfg)
     out, err = svc.communicate(timeout=60)
     assert svc.returncode == 2 and not out.strip()
-    assert "telemetry.file: cannot write the telemetry file" in err.decode()
+    text = err.decode()  # (found by the pre-run checks, which name the key)
+    assert "cannot write the telemetry file" in text and "telemetry.file" in text
     assert str(bad) in err.decode()
     with pytest.raises(TimeoutError):
         rig.recv(100)  # nothing reached the rig
