@@ -2,29 +2,63 @@
 UDP, or the replay of a recorded log. All three show the same face to the service loop.
 
 :meth:`MotionSource.read` is called once per tick with the monotonic time; it returns the
-newest sample (specific force (3,) [m/s^2], angular velocity (3,) [rad/s], attitude (3,)
-[rad]) when there is a new one and ``None`` otherwise. The loop keeps the last sample and its
-age, and fades the cue to neutral when the age passes the configured limit.
+sample for that tick (specific force (3,) [m/s^2], angular velocity (3,) [rad/s], attitude (3,)
+[rad]) or ``None`` when it has none (a UDP source whose newest accepted sample is older than
+``stale_s``; the end of a replay). Each source also reports its state:
+
+- ``age(now)``: seconds since the newest *accepted* sample arrived (``math.inf`` before any);
+- ``accepted`` (int) and ``rejected`` (:class:`collections.Counter`, reason -> count: every
+  input rejection, including plausibility, ``peer``, ``mac``, ``crc``, ``json``, ``stale``,
+  ``clock`` and ``budget``);
+- ``health(now)``: ``"no data yet"``, ``"ok"``, ``"rejecting"`` (input arrives within
+  ``stale_s`` but none is accepted) or ``"silent"``;
+- ``mode``: ``"interpolate"``, ``"extrapolate"`` or ``"hold"`` (UDP), ``"ship"``, ``"replay"``.
+
+Every sample passes :class:`~seacue.service.plausible.PlausibilityCheck` before it is used;
+the first rejection of each reason is logged as a warning naming the key or range.
 """
 
 from __future__ import annotations
 
 import logging
+import math
 import socket
+import time
+from collections import Counter
 from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
-from seacue.errors import ConfigError, SeacueError
+from seacue.errors import ConfigError, MotionDataError, ProtocolError, SeacueError
 from seacue.motion import VehicleMotion
-from seacue.service.motioninput import MotionInputReceiver
+from seacue.service.motioninput import JSON_MAX_BYTES, MotionInputReceiver, reason_of
+from seacue.service.plausible import PlausibilityCheck
+from seacue.service.resample import Resampler
 
-__all__ = ["MotionSource", "ReplaySource", "ShipSource", "UdpSource", "make_source"]
+__all__ = [
+    "HEALTH_STATES",
+    "MotionSource",
+    "ReplaySource",
+    "ShipSource",
+    "UdpSource",
+    "make_source",
+]
 
 log = logging.getLogger(__name__)
 FloatArray = NDArray[np.float64]
 Sample = tuple[FloatArray, FloatArray, FloatArray]
+HEALTH_STATES = ("no data yet", "ok", "rejecting", "silent")
+#: Most datagrams taken off the socket in one read (decoded or not) [-].
+DRAIN_MAX = 4096
+#: Receive buffer: larger than any datagram accepted, so a longer one is refused by size.
+_RECV_BYTES = JSON_MAX_BYTES + 1
+
+
+def _default_settings() -> Any:
+    from seacue.service.config import SourceSettings
+
+    return SourceSettings()
 
 
 class MotionSource(Protocol):
@@ -33,12 +67,24 @@ class MotionSource(Protocol):
     name: str
     #: True once the source has nothing more to give (end of a replay).
     finished: bool
+    #: How samples are produced: "interpolate", "extrapolate", "hold", "ship" or "replay".
+    mode: str
+    #: Input rejections by reason.
+    rejected: Counter[str]
+    #: Samples accepted.
+    accepted: int
 
     def start(self, now: float) -> None:
         """Called once, just before the first tick, with the monotonic time [s]."""
 
     def read(self, now: float) -> Sample | None:
-        """The newest sample if there is a new one, else None."""
+        """The sample for this tick, or None when there is none."""
+
+    def age(self, now: float) -> float:
+        """Seconds [s] since the newest accepted sample arrived (inf before any)."""
+
+    def health(self, now: float) -> str:
+        """One of :data:`HEALTH_STATES`."""
 
     def stats(self) -> dict[str, Any]:
         """Counters for the report."""
@@ -47,7 +93,44 @@ class MotionSource(Protocol):
         """Release resources."""
 
 
-class ShipSource:
+class _Status:
+    """The status face shared by the sources (age, health, counts, warnings)."""
+
+    mode = "hold"
+    stale_s = 0.25
+
+    def _init_status(self, stale_s: float) -> None:
+        self.stale_s = float(stale_s)
+        self.rejected: Counter[str] = Counter()
+        self.accepted = 0
+        self._last_ok: float | None = None  # arrival of the newest accepted sample [s]
+        self._last_heard: float | None = None  # arrival of the newest input of any kind [s]
+        self._warned: set[str] = set()
+
+    def age(self, now: float) -> float:
+        """Seconds [s] since the newest accepted sample arrived (``math.inf`` before any)."""
+        return math.inf if self._last_ok is None else max(now - self._last_ok, 0.0)
+
+    def health(self, now: float) -> str:
+        """``"no data yet"``, ``"ok"``, ``"rejecting"`` or ``"silent"``."""
+        if self._last_ok is None and self._last_heard is None:
+            return "no data yet"
+        if self.age(now) <= self.stale_s:
+            return "ok"
+        if self._last_heard is not None and now - self._last_heard <= self.stale_s:
+            return "rejecting"
+        return "silent"
+
+    def _warn(self, reason: str, message: str) -> None:
+        if reason not in self._warned:
+            self._warned.add(reason)
+            log.warning("%s input rejected (%s): %s", self.name, reason, message)  # type: ignore[attr-defined]
+
+    def _status_stats(self) -> dict[str, Any]:
+        return {"mode": self.mode, "accepted": self.accepted, "rejected": dict(self.rejected)}
+
+
+class ShipSource(_Status):
     """The built-in ship simulator, stepped once per tick.
 
     Parameters
@@ -56,45 +139,119 @@ class ShipSource:
         What to simulate.
     dt : float
         Tick period [s] (the simulator's step).
+    settings : SourceSettings, optional
+        For ``plausible`` and ``stale_s`` (default: the defaults).
     """
 
     name = "ship"
+    mode = "ship"
 
-    def __init__(self, scenario: Any, dt: float) -> None:
+    def __init__(self, scenario: Any, dt: float, settings: Any = None) -> None:
         from seacue.ship.simulation import ShipSimulation
 
+        settings = settings if settings is not None else _default_settings()
         log.info("building the ship model (compiled once per machine, then cached)")
         self.sim = ShipSimulation(scenario, dt)
         self.finished = False
         self.samples = 0
+        self.plausible = PlausibilityCheck(settings.plausible)
+        self._init_status(settings.stale_s)
 
     def start(self, now: float) -> None:
         self.sim.reset()
+        self.plausible.reset()
 
     def read(self, now: float) -> Sample | None:
         f, w, e = self.sim.step()
         self.samples += 1
+        self._last_heard = now
+        why = self.plausible.check(self.sim.t, f, w, e)
+        if why is not None:
+            reason = reason_of(why)
+            self.rejected[reason] += 1
+            self._warn(reason, why)
+            return None
+        self.accepted += 1
+        self._last_ok = now
         return f.copy(), w.copy(), e.copy()
 
     def stats(self) -> dict[str, Any]:
-        return {"kind": "ship", "samples": self.samples, "ship_time_s": self.sim.t}
+        return {
+            "kind": "ship",
+            "samples": self.samples,
+            "ship_time_s": self.sim.t,
+            **self._status_stats(),
+        }
 
     def close(self) -> None:
         pass
 
 
-class UdpSource:
-    """An external ship simulator sending vehicle-motion input v1 (or JSON lines) over UDP.
+def _resolve_allow(allow: Any) -> list[tuple[str, int | None]]:
+    """``"host"`` / ``"host:port"`` entries as (IPv4 address, port or None)."""
+    out: list[tuple[str, int | None]] = []
+    for entry in allow:
+        host, sep, port_s = str(entry).rpartition(":")
+        if not sep:
+            host, port_s = port_s, ""
+        port: int | None = None
+        if port_s:
+            try:
+                port = int(port_s)
+            except ValueError:
+                raise ConfigError(
+                    f'source.udp.allow: {entry!r}: expected "host" or "host:port"'
+                ) from None
+            if not 0 < port < 65536:
+                raise ConfigError(f"source.udp.allow: {entry!r}: port out of 1..65535")
+        try:
+            ip = socket.gethostbyname(host)
+        except OSError as exc:
+            raise ConfigError(f"source.udp.allow: cannot resolve {host!r}: {exc}") from None
+        out.append((ip, port))
+    return out
+
+
+class UdpSource(_Status):
+    """An external ship simulator sending vehicle-motion input (v1, v2 or JSON lines) over UDP.
 
     Parameters
     ----------
     host, port : str, int
         Address to listen on (port 0: any free port; see :attr:`address`).
+    settings : SourceSettings, optional
+        ``allow``, ``key_file``, ``seq_forget_s``, ``read_budget_us``, ``read_max``,
+        ``resample``, ``resample_delay_s``, ``extrapolate_max_s``, ``stale_s`` and
+        ``plausible`` (default: the defaults).
+    key : bytes, optional
+        The shared key itself (overrides ``settings.key_file``; tests).
+
+    Notes
+    -----
+    Each :meth:`read` takes the queued datagrams off the socket (at most :data:`DRAIN_MAX`),
+    drops those from senders not allowed (``peer``), decodes the newest ones first, at most
+    ``read_max`` of them and for at most ``read_budget_us`` (the older rest is dropped
+    undecoded and counted as ``budget``), then applies the ordering, clock and plausibility
+    rules to the decoded ones in arrival order and feeds the accepted ones to the
+    :class:`~seacue.service.resample.Resampler`.
+
+    With ``allow`` empty, the sender of the first accepted sample is latched (logged) and
+    every other sender is refused as ``peer``; the latch is released after ``seq_forget_s``
+    without an accepted sample, together with the last ``seq`` and time stamp.
     """
 
     name = "udp"
 
-    def __init__(self, host: str, port: int) -> None:
+    def __init__(
+        self, host: str, port: int, settings: Any = None, key: bytes | None = None
+    ) -> None:
+        from seacue.wire import load_key
+
+        settings = settings if settings is not None else _default_settings()
+        self.settings = settings
+        if key is None and settings.key_file:
+            key = load_key(settings.key_file, "source.udp.key_file")
+        self._allow = _resolve_allow(settings.allow)
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         try:
             self.sock.bind((host, port))
@@ -102,9 +259,34 @@ class UdpSource:
             self.sock.close()
             raise ConfigError(f"source.udp.listen: cannot listen on {host}:{port}: {exc}") from None
         self.sock.setblocking(False)
-        self.receiver = MotionInputReceiver()
+        self.receiver = MotionInputReceiver(
+            key, PlausibilityCheck(settings.plausible), settings.seq_forget_s
+        )
+        self._init_status(settings.stale_s)
+        self.rejected = self.receiver.rejected
+        self.mode = settings.resample
+        self.resampler = Resampler(
+            settings.resample,
+            settings.resample_delay_s,
+            settings.extrapolate_max_s,
+            settings.stale_s,
+        )
+        self.forget_s = float(settings.seq_forget_s)
+        self.budget_s = float(settings.read_budget_us) * 1e-6
+        self.read_max = int(settings.read_max)
+        self.keyed = key is not None
         self.finished = False
         self.datagrams = 0
+        self.latched: tuple[str, int] | None = None
+        self.read_time_max_s = 0.0
+
+    @property
+    def accepted(self) -> int:  # type: ignore[override]
+        return self.receiver.accepted
+
+    @accepted.setter
+    def accepted(self, value: int) -> None:
+        pass  # the receiver counts
 
     @property
     def address(self) -> tuple[str, int]:
@@ -115,37 +297,124 @@ class UdpSource:
     def start(self, now: float) -> None:
         pass
 
+    def _allowed(self, addr: tuple[str, int]) -> bool:
+        if self._allow:
+            ok = any(ip == addr[0] and (p is None or p == addr[1]) for ip, p in self._allow)
+            if not ok:
+                self.receiver.reject(
+                    "peer",
+                    f"peer: datagram from {addr[0]}:{addr[1]} refused; not in source.udp.allow "
+                    f"({', '.join(self.settings.allow)})",
+                )
+            return ok
+        if self.latched is not None and addr != self.latched:
+            self.receiver.reject(
+                "peer",
+                f"peer: datagram from {addr[0]}:{addr[1]} refused; listening to "
+                f"{self.latched[0]}:{self.latched[1]} only (set source.udp.allow to choose)",
+            )
+            return False
+        return True
+
+    def _forget(self, now: float) -> None:
+        rx = self.receiver
+        if rx.last_accept is not None and now - rx.last_accept > self.forget_s:
+            rx.forget()
+            self.resampler.reset()
+            if self.latched is not None:
+                log.info(
+                    "motion input: nothing accepted from %s:%d for %.3g s "
+                    "(source.udp.seq_forget_s); released, listening for any sender",
+                    *self.latched,
+                    self.forget_s,
+                )
+                self.latched = None
+            else:
+                log.info(
+                    "motion input: nothing accepted for %.3g s; forgot the last seq and time",
+                    self.forget_s,
+                )
+
     def read(self, now: float) -> Sample | None:
-        newest = None
-        for _ in range(256):
+        t_start = time.perf_counter()
+        rx = self.receiver
+        self._forget(now)
+        batch: list[tuple[bytes, tuple[str, int]]] = []
+        for _ in range(DRAIN_MAX):
             try:
-                data = self.sock.recv(4096)
+                data, addr = self.sock.recvfrom(_RECV_BYTES)
             except (BlockingIOError, InterruptedError):
                 break
             except OSError as exc:  # e.g. ICMP errors surfacing on the socket
                 log.debug("source socket: %s", exc)
                 continue
             self.datagrams += 1
-            msg = self.receiver.accept(data)
-            if msg is not None:
-                newest = msg
-        if newest is None:
+            self._last_heard = now
+            if self._allowed(addr):
+                batch.append((data, addr))
+        # Decode the newest first, within the count and time budget.
+        decoded: list[tuple[Any, tuple[str, int]]] = []
+        k = len(batch)
+        tried = 0
+        t0 = time.perf_counter()
+        while k > 0 and tried < self.read_max:
+            if tried and time.perf_counter() - t0 > self.budget_s:
+                break
+            k -= 1
+            tried += 1
+            data, addr = batch[k]
+            try:
+                decoded.append((rx.decode(data), addr))
+            except ProtocolError as exc:
+                rx.reject(reason_of(exc), str(exc))
+        if k:
+            rx.rejected["budget"] += k
+            rx.messages.setdefault(
+                "budget",
+                f"budget: {k} datagrams dropped undecoded in one tick (source.udp.read_max = "
+                f"{self.read_max}, source.udp.read_budget_us = {self.budget_s * 1e6:g})",
+            )
+        for msg, addr in reversed(decoded):
+            if not self._allow and self.latched is not None and addr != self.latched:
+                self._allowed(addr)  # a second sender within the latching batch
+                continue
+            if rx.admit(msg, now) is None:
+                continue
+            if not self._allow and self.latched is None:
+                self.latched = addr
+                log.info(
+                    "motion input: listening to %s:%d (the first sender; set source.udp.allow "
+                    "to choose)",
+                    *addr,
+                )
+            self._last_ok = now
+            t_s = None if msg.t_us is None else msg.t_us * 1e-6
+            self.resampler.push(t_s, now, msg.f, msg.omega, msg.euler)
+        for reason, message in rx.messages.items():
+            self._warn(reason, message)
+        self.read_time_max_s = max(self.read_time_max_s, time.perf_counter() - t_start)
+        if self.age(now) > self.stale_s:
             return None
-        return newest.f, newest.omega, newest.euler
+        return self.resampler.sample(now)
 
     def stats(self) -> dict[str, Any]:
         return {
             "kind": "udp",
             "datagrams": self.datagrams,
-            "accepted": self.receiver.accepted,
-            "rejected": dict(self.receiver.rejected),
+            **self._status_stats(),
+            "keyed": self.keyed,
+            "sender": None if self.latched is None else f"{self.latched[0]}:{self.latched[1]}",
+            "forgotten": self.receiver.forgotten,
+            "input_period_s": self.resampler.period_s,
+            "resample_delay_s": self.resampler.delay,
+            "read_time_max_s": self.read_time_max_s,
         }
 
     def close(self) -> None:
         self.sock.close()
 
 
-class ReplaySource:
+class ReplaySource(_Status):
     """Replay of a recorded :class:`VehicleMotion` (linear interpolation in time).
 
     Parameters
@@ -156,13 +425,44 @@ class ReplaySource:
         Time scale (2 = twice as fast).
     loop : bool
         Start again at the end instead of finishing.
+    plausible : PlausibleSettings, optional
+        Ranges the whole recording is checked against when loaded (default: the defaults).
+    origin : str
+        Where the recording came from, for the error message (its file).
+    stale_s : float
+        For :meth:`health` [s].
+
+    Raises
+    ------
+    MotionDataError
+        If a row of the recording is implausible: names ``origin``, the row and its time,
+        and the key whose range it breaks.
     """
 
     name = "replay"
+    mode = "replay"
 
-    def __init__(self, motion: VehicleMotion, speed: float = 1.0, loop: bool = False) -> None:
+    def __init__(
+        self,
+        motion: VehicleMotion,
+        speed: float = 1.0,
+        loop: bool = False,
+        plausible: Any = None,
+        origin: str = "the recording",
+        stale_s: float = 0.25,
+    ) -> None:
         if len(motion) < 2:
             raise SeacueError("a replay needs at least two samples")
+        if plausible is None:
+            plausible = _default_settings().plausible
+        bad = PlausibilityCheck(plausible).check_series(
+            motion.t, motion.f_body, motion.omega_body, motion.euler
+        )
+        if bad is not None:
+            i, why = bad
+            raise MotionDataError(
+                f"{origin}: data row {i + 1} (t = {motion.t[i]:.6g} s) is not plausible: {why}"
+            )
         self.motion = motion
         self.speed = float(speed)
         self.loop = bool(loop)
@@ -174,6 +474,7 @@ class ReplaySource:
         self.finished = False
         self.samples = 0
         self.loops = 0
+        self._init_status(stale_s)
 
     def start(self, now: float) -> None:
         self._start = now
@@ -194,6 +495,8 @@ class ReplaySource:
         a = (tau - self._t[i]) / (self._t[i + 1] - self._t[i])
         row = (1.0 - a) * self._data[i] + a * self._data[i + 1]
         self.samples += 1
+        self.accepted += 1
+        self._last_ok = self._last_heard = now
         return row[0:3], row[3:6], row[6:9]
 
     def stats(self) -> dict[str, Any]:
@@ -202,6 +505,7 @@ class ReplaySource:
             "samples": self.samples,
             "loops": self.loops,
             "duration_s": float(self._t[-1]),
+            **self._status_stats(),
         }
 
     def close(self) -> None:
@@ -211,8 +515,6 @@ class ReplaySource:
 def load_replay(settings: Any, rate_hz: float) -> VehicleMotion:
     """A recording as :class:`VehicleMotion`: a seacue VehicleMotion CSV, or an IMU log
     converted to body axes on a uniform grid at ``rate_hz`` (:mod:`seacue.tools.imumotion`)."""
-    from seacue.errors import MotionDataError
-
     path, fmt = settings.file, settings.format
     if fmt in ("auto", "seacue"):
         try:
@@ -246,9 +548,16 @@ def make_source(settings: Any, dt: float) -> MotionSource:
             from seacue.ship.simulation import scenario_preset
 
             scenario = scenario_preset("seaway")
-        return ShipSource(scenario, dt)
+        return ShipSource(scenario, dt, settings)
     if settings.kind == "udp":
-        return UdpSource(*settings.listen)
+        return UdpSource(*settings.listen, settings=settings)
     if settings.kind == "replay":
-        return ReplaySource(load_replay(settings, 1.0 / dt), settings.speed, settings.loop)
+        return ReplaySource(
+            load_replay(settings, 1.0 / dt),
+            settings.speed,
+            settings.loop,
+            plausible=settings.plausible,
+            origin=str(settings.file),
+            stale_s=settings.stale_s,
+        )
     raise ConfigError(f"source.kind: unknown kind {settings.kind!r}")

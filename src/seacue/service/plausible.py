@@ -1,0 +1,171 @@
+"""Physical plausibility of vehicle-motion input: ranges and rates of change a ship cannot
+exceed, checked on every sample before it reaches the resampler or the washout.
+
+A sample is rejected when any component is outside its range, or when it changed faster than
+allowed since the last *accepted* sample (rates by the samples' time stamps, or their arrival
+times when they carry none). The reference stays the last accepted sample, so a burst of
+rejected samples cannot walk the reference away, and a good stream after a bad one is
+accepted again as soon as the allowed change (rate times elapsed time) covers the distance.
+
+Why the defaults of :class:`~seacue.service.config.PlausibleSettings` are safe for any ship:
+
+- ``f_max_mps2 = 30`` [m/s^2] per component, about 3 g: gravity alone is 9.81; ship motion
+  criteria (NORDFORSK 1987) put vertical accelerations on a bridge at 0.15-0.3 g in heavy
+  weather, and even bow slamming of fast craft stays well below 3 g at the helm.
+- ``omega_max_rad_s = 2`` [rad/s] per component (115 deg/s): roll periods of ships are 5-30 s,
+  so 30 deg of roll at a 5 s period peaks at 0.66 rad/s; a yacht broaching yaws at a fraction
+  of a rad/s.
+- ``roll_pitch_max_deg = 60`` [deg]: past the angle of vanishing stability of most ships;
+  a bridge simulator that reports more has lost the vessel (or its data).
+- ``f_rate_max_mps3 = 500`` [m/s^3]: 5 m/s^2 within 10 ms, more than a slam at the wheelhouse;
+  the simulated jerk of a ship is of order 1-10 m/s^3.
+- ``omega_rate_max_rad_s2 = 50`` [rad/s^2]: 0.5 rad/s within 10 ms.
+
+Rates between samples closer in time than :data:`MIN_RATE_DT_S` are taken over that time, so
+two samples that arrive in one tick (no time stamps) are not compared over a near-zero time.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+__all__ = ["MIN_RATE_DT_S", "PlausibilityCheck"]
+
+#: Shortest time over which a rate of change is computed [s] (the period of a 100 Hz sender).
+MIN_RATE_DT_S = 0.01
+
+_F = ("f_x", "f_y", "f_z")
+_W = ("omega_x", "omega_y", "omega_z")
+_E = ("roll", "pitch")
+
+
+class PlausibilityCheck:
+    """The checks of one :class:`~seacue.service.config.PlausibleSettings`.
+
+    Parameters
+    ----------
+    settings : PlausibleSettings
+        The ranges (``[source.plausible]``).
+
+    Notes
+    -----
+    :meth:`check` returns None for a plausible sample (which becomes the reference for the
+    rates) or a message whose first word, before ``:``, is the reason: ``f_range``,
+    ``omega_range``, ``attitude_range``, ``f_rate`` or ``omega_rate`` (the convention of
+    :class:`~seacue.errors.ProtocolError`).
+    """
+
+    def __init__(self, settings: Any) -> None:
+        self.settings = settings
+        self.f_max = float(settings.f_max_mps2)
+        self.w_max = float(settings.omega_max_rad_s)
+        self.att_max = math.radians(float(settings.roll_pitch_max_deg))
+        self.f_rate = float(settings.f_rate_max_mps3)
+        self.w_rate = float(settings.omega_rate_max_rad_s2)
+        self._last: tuple[float, np.ndarray, np.ndarray] | None = None
+
+    def reset(self) -> None:
+        """Forget the reference sample (after a source was forgotten or restarted)."""
+        self._last = None
+
+    def ranges(self, f: ArrayLike, omega: ArrayLike, euler: ArrayLike) -> str | None:
+        """The range check alone: None or the reason message (see the class notes)."""
+        s = self.settings
+        for names, vals, lim, key, reason in (
+            (_F, f, self.f_max, "f_max_mps2", "f_range"),
+            (_W, omega, self.w_max, "omega_max_rad_s", "omega_range"),
+        ):
+            for name, v in zip(names, vals, strict=False):  # type: ignore[call-overload]
+                if not abs(float(v)) <= lim:  # also catches NaN
+                    return (
+                        f"{reason}: source.plausible.{key} = {getattr(s, key):g} exceeded: "
+                        f"{name} = {float(v):.6g}"
+                    )
+        e = np.asarray(euler, dtype=np.float64)
+        for name, v in zip(_E, e[0:2], strict=True):
+            if not abs(float(v)) <= self.att_max:
+                return (
+                    f"attitude_range: source.plausible.roll_pitch_max_deg = "
+                    f"{s.roll_pitch_max_deg:g} exceeded: {name} = {math.degrees(v):.6g} deg"
+                )
+        if not math.isfinite(float(e[2])):
+            return f"attitude_range: yaw = {float(e[2])} is not finite"
+        return None
+
+    def _rates(self, t: float, f: np.ndarray, w: np.ndarray) -> str | None:
+        if self._last is None:
+            return None
+        t0, f0, w0 = self._last
+        dt = max(t - t0, MIN_RATE_DT_S)
+        s = self.settings
+        for names, a, b, lim, key, reason in (
+            (_F, f, f0, self.f_rate, "f_rate_max_mps3", "f_rate"),
+            (_W, w, w0, self.w_rate, "omega_rate_max_rad_s2", "omega_rate"),
+        ):
+            d = np.abs(a - b)
+            i = int(np.argmax(d))
+            if d[i] > lim * dt:
+                return (
+                    f"{reason}: source.plausible.{key} = {getattr(s, key):g} exceeded: "
+                    f"{names[i]} changed by {d[i]:.6g} in {t - t0:.6g} s"
+                )
+        return None
+
+    def check(self, t: float, f: ArrayLike, omega: ArrayLike, euler: ArrayLike) -> str | None:
+        """Check one sample at time ``t`` [s] (its time stamp, or its arrival time).
+
+        Returns
+        -------
+        str or None
+            None if plausible (the sample is then the reference for the next rates), else
+            the reason message; a rejected sample leaves the reference unchanged.
+        """
+        why = self.ranges(f, omega, euler)
+        if why is not None:
+            return why
+        fa = np.asarray(f, dtype=np.float64)
+        wa = np.asarray(omega, dtype=np.float64)
+        why = self._rates(float(t), fa, wa)
+        if why is None:
+            self._last = (float(t), fa.copy(), wa.copy())
+        return why
+
+    def check_series(
+        self, t: ArrayLike, f: ArrayLike, omega: ArrayLike, euler: ArrayLike
+    ) -> tuple[int, str] | None:
+        """Check a whole recording (rows in time order).
+
+        Returns
+        -------
+        (int, str) or None
+            None if every row is plausible, else the first bad row (0-based) and the reason
+            message. The rates are taken between consecutive rows (each row is accepted or
+            the recording is refused, so consecutive rows are consecutive accepted samples).
+        """
+        ta = np.asarray(t, dtype=np.float64)
+        fa = np.asarray(f, dtype=np.float64)
+        wa = np.asarray(omega, dtype=np.float64)
+        ea = np.asarray(euler, dtype=np.float64)
+        bad = ~(np.abs(fa) <= self.f_max).all(axis=1)
+        bad |= ~(np.abs(wa) <= self.w_max).all(axis=1)
+        bad |= ~(np.abs(ea[:, 0:2]) <= self.att_max).all(axis=1)
+        bad |= ~np.isfinite(ea[:, 2])
+        if ta.size > 1:
+            dt = np.maximum(np.diff(ta), MIN_RATE_DT_S)[:, None]
+            rb = (np.abs(np.diff(fa, axis=0)) > self.f_rate * dt).any(axis=1)
+            rb |= (np.abs(np.diff(wa, axis=0)) > self.w_rate * dt).any(axis=1)
+            bad[1:] |= rb
+        idx = np.flatnonzero(bad)
+        if idx.size == 0:
+            return None
+        i = int(idx[0])
+        self.reset()
+        if i > 0:
+            self.check(ta[i - 1], fa[i - 1], wa[i - 1], ea[i - 1])
+        why = self.check(ta[i], fa[i], wa[i], ea[i])
+        self.reset()
+        return i, str(why)
