@@ -17,12 +17,19 @@ Clock mapping
     reset its clock) re-seeds it.
 
 Interpolation (``"interpolate"``)
-    The output at receiver time ``now`` is the linear interpolation at sender time
-    ``now - delay - offset``; ``delay`` is ``resample_delay_s`` or, when that is 0, one input
-    period measured as the median of the recent time-stamp differences (robust to lost and
-    reordered samples). A sample arriving later than the least delay plus ``delay`` leaves
-    the target past the newest sample: the output is then extrapolated from the last two
-    samples, by at most ``extrapolate_max_s``, and held beyond that.
+    The output at receiver time ``now`` is the interpolation at sender time
+    ``now - delay - offset``: a cubic Hermite segment between the two samples around it, with
+    each sample's slope the backward difference to the sample before it. The curve passes
+    through every sample, is exact on a ramp and, unlike straight lines between the samples,
+    has a continuous slope: piecewise-linear playback of a 10 Hz sender changes the velocity
+    at every sample, a 0.15 m/s^2 spike in the commanded actuator acceleration every 100 ms
+    for a 5 deg / 10 s roll, against 0.02 m/s^2 for the motion itself. Backward slopes need
+    no sample beyond the next one, so the delay stays one input period. ``delay`` is
+    ``resample_delay_s`` or, when that is 0, one input period measured as the median of the
+    recent time-stamp differences (robust to lost and reordered samples). A sample arriving
+    later than the least delay plus ``delay`` leaves the target past the newest sample: the
+    output is then extrapolated from the last two samples (along the newest sample's slope,
+    so without a kink), by at most ``extrapolate_max_s``, and held beyond that.
 
 Extrapolation (``"extrapolate"``)
     No delay: linear extrapolation from the last two samples up to ``extrapolate_max_s`` past
@@ -92,6 +99,7 @@ class Resampler:
         self._dts: deque[float] = deque(maxlen=_PERIODS)
         self._mins: deque[tuple[float, float]] = deque()  # (arrival, offset), increasing offsets
         self.offset: float | None = None  # receiver - sender clock [s] used
+        self._target = 0.0  # the window minimum the offset moves toward [s]
         self._offset_at = 0.0
         self._stamped = True
 
@@ -111,20 +119,28 @@ class Resampler:
 
     def _track_offset(self, arrival: float, off: float) -> None:
         q = self._mins
-        if self.offset is None or abs(off - self.offset) > self.stale_s:
+        if self.offset is None or abs(off - self._target) > self.stale_s:
             # First sample, or the sender's clock jumped (paused, restarted): start again.
-            self.offset = off
+            self.offset = self._target = off
+            self._offset_at = arrival
             q.clear()
             q.append((arrival, off))
-        else:
-            while q and q[-1][1] >= off:
-                q.pop()
-            q.append((arrival, off))
-            while q[0][0] < arrival - OFFSET_WINDOW_S:
-                q.popleft()
-            step = OFFSET_SLEW * max(arrival - self._offset_at, 0.0)
-            self.offset += min(max(q[0][1] - self.offset, -step), step)
-        self._offset_at = arrival
+            return
+        while q and q[-1][1] >= off:
+            q.pop()
+        q.append((arrival, off))
+        while q[0][0] < arrival - OFFSET_WINDOW_S:
+            q.popleft()
+        self._target = q[0][1]
+
+    def _slew(self, now: float) -> float:
+        """The offset in use at ``now``, moved toward the window minimum (once per tick, so
+        the playback speed changes smoothly and never steps)."""
+        assert self.offset is not None
+        step = OFFSET_SLEW * max(now - self._offset_at, 0.0)
+        self.offset += min(max(self._target - self.offset, -step), step)
+        self._offset_at = max(now, self._offset_at)
+        return self.offset
 
     def push(
         self, t_sender: float | None, arrival: float, f: FloatArray, w: FloatArray, e: FloatArray
@@ -149,7 +165,7 @@ class Resampler:
         self._v.append(v)
 
     def _at(self, ts: float) -> FloatArray:
-        """The linear interpolation (or bounded extrapolation) at sender time ``ts``."""
+        """The interpolation (or bounded linear extrapolation) at sender time ``ts``."""
         t, v = self._t, self._v
         n = len(t)
         if n == 1 or ts <= t[0]:
@@ -164,8 +180,18 @@ class Resampler:
         i = n - 2
         while t[i] > ts:
             i -= 1
-        a = (ts - t[i]) / (t[i + 1] - t[i])
-        return v[i] + (v[i + 1] - v[i]) * a
+        t0, t1 = t[i], t[i + 1]
+        h = t1 - t0
+        m1 = (v[i + 1] - v[i]) / h
+        m0 = m1 if i == 0 else (v[i] - v[i - 1]) / (t0 - t[i - 1])
+        s = (ts - t0) / h
+        s2, s3 = s * s, s * s * s
+        return (
+            (2.0 * s3 - 3.0 * s2 + 1.0) * v[i]
+            + (s3 - 2.0 * s2 + s) * h * m0
+            + (-2.0 * s3 + 3.0 * s2) * v[i + 1]
+            + (s3 - s2) * h * m1
+        )
 
     def sample(self, now: float) -> tuple[FloatArray, FloatArray, FloatArray] | None:
         """The motion for receiver time ``now`` [s] (None before the first sample)."""
@@ -174,7 +200,7 @@ class Resampler:
         if self.mode == "hold":
             out = self._v[-1].copy()
         else:
-            off = self.offset if self._stamped and self.offset is not None else 0.0
+            off = self._slew(now) if self._stamped and self.offset is not None else 0.0
             out = self._at(now - self.delay - off).copy()
         out[8] = math.remainder(out[8], 2.0 * math.pi)
         if out[8] >= math.pi:
