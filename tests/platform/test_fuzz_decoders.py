@@ -188,3 +188,89 @@ def test_soak_every_decoder(native, moog, template):
     _check_native(native)
     _check_moog(moog)
     _check_template(TEMPLATES[0], template)
+
+
+# --- the vehicle-motion input: the fuzz harness's own entry point under hypothesis ----------
+
+
+def _harness():
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    path = Path(__file__).parents[2] / "fuzz" / "fuzz_decoders.py"
+    spec = importlib.util.spec_from_file_location("fuzz_decoders", path)
+    mod = importlib.util.module_from_spec(spec)
+    # Without atheris's import instrumentation (minutes of start-up, and no use here).
+    saved = sys.modules.get("atheris")
+    sys.modules["atheris"] = None
+    try:
+        spec.loader.exec_module(mod)
+    finally:
+        if saved is None:
+            del sys.modules["atheris"]
+        else:
+            sys.modules["atheris"] = saved
+    return mod
+
+
+HARNESS = _harness()
+
+
+def test_harness_seeds_pass():
+    """The seeds are the datagrams that killed the service (JSON nested 1000 deep, t = 1e303,
+    a 310-digit integer): each must now be refused without an exception."""
+    assert len(HARNESS.SEEDS) >= 8
+    for seed in HARNESS.SEEDS:
+        HARNESS.test_one_input(seed)
+
+
+_JSON_ATOMS = st.sampled_from(
+    [
+        b"0",
+        b"-1",
+        b"1e308",
+        b"1e309",
+        b"-1e400",
+        b"NaN",
+        b"Infinity",
+        b"true",
+        b"null",
+        b'"x"',
+        b"1" * 25,
+        b"9" * 400,
+        b"0.5",
+        b"3e38",
+        b"1e303",
+    ]
+)
+
+
+@st.composite
+def json_lines(draw):
+    """JSON-shaped lines: the motion keys (and others) with atoms, deep nests and junk."""
+    keys = draw(
+        st.lists(st.sampled_from([b"f", b"omega", b"euler", b"t", b"seq", b"eulr"]), max_size=6)
+    )
+    parts = []
+    for k in keys:
+        depth = draw(st.integers(0, 1200)) if draw(st.integers(0, 9)) == 0 else 1
+        inner = b", ".join(draw(st.lists(_JSON_ATOMS, min_size=0, max_size=4)))
+        parts.append(b'"' + k + b'": ' + b"[" * depth + inner + b"]" * depth)
+    line = b"{" + b", ".join(parts) + b"}"
+    if draw(st.booleans()):
+        cut = draw(st.integers(0, len(line)))
+        line = line[:cut] + draw(st.binary(max_size=8))
+    return line
+
+
+@FUZZ
+@given(json_lines(), st.sampled_from([0, 5]))
+def test_motion_json_decoder_never_raises(line, which):
+    HARNESS.test_one_input(bytes([which]) + line)
+
+
+@FUZZ
+@given(st.binary(max_size=200))
+def test_motion_harness_any_bytes(data):
+    HARNESS.test_one_input(data)
