@@ -61,7 +61,7 @@ class PlausibleSettings:
     """Physical ranges that vehicle-motion input must lie in; a sample outside any of them is
     rejected and counted (by reason) and never reaches the washout.
 
-    The defaults are beyond what a ship's bridge can see (docs/safety.md says why each):
+    The defaults are beyond what a ship's bridge can see (docs/input.md says why each):
 
     Parameters
     ----------
@@ -558,7 +558,7 @@ resample = "interpolate"   # "interpolate" (by time stamp), "extrapolate" or "ho
 resample_delay_s = 0.0     # interpolation delay [s]; 0 = one measured input period
 extrapolate_max_s = 0.1    # longest extrapolation horizon [s]
 
-[source.plausible]         # input outside these is rejected and counted (docs/safety.md)
+[source.plausible]         # input outside these is rejected and counted (docs/input.md)
 f_max_mps2 = 30.0          # each specific-force component [m/s^2]
 omega_max_rad_s = 2.0      # each angular-velocity component [rad/s]
 roll_pitch_max_deg = 60.0  # roll and pitch [deg]
