@@ -57,7 +57,7 @@ def _imports():
 
 KEY = bytes(range(32))
 if atheris is not None:
-    with atheris.instrument_imports():
+    with atheris.instrument_imports(include=["seacue"]):  # not numpy or scipy: minutes
         _imports()
 else:
     _imports()
