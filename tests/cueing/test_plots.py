@@ -110,7 +110,4 @@ def test_cli_prints_only_the_channels_of_the_set(tmp_path, capsys):
     out = capsys.readouterr().out
     assert out.startswith("washout preset flight\n")
     assert "attitude" not in out and "rate at a 10 s period: roll" in out
-    assert main(["washout", "plot", "--preset", "nope", "--out", str(tmp_path)]) == 2
-    err = capsys.readouterr().err
-    assert "--preset: invalid choice: 'nope'" in err and "'ship-classical', 'flight'" in err
-    assert "--preset.preset" not in err
+    # (An unknown preset is refused by the argument parser: tests/test_cli.py.)
