@@ -12,11 +12,21 @@
    time) and period jitter (actual period minus nominal) p50 / p99 / max [ms], deadline
    misses and their share, and the tick compute p50 / p99 [us].
 
+3. ``flood`` (``--flood`` adds it, ``--flood-only`` runs only it): the service at
+   ``--flood-rate-hz`` (500 Hz) with a UDP source fed by a legitimate sender at 100 Hz
+   (vehicle-motion input v1, in sequence), against a mock rig; once the cue is fully in, three
+   equal windows of ``--flood-seconds`` / 3 each: no flood, a junk flood (bad-CRC datagrams)
+   and a valid-looking flood (well-formed JSON lines without seq, and v1 datagrams with an old
+   seq, from another peer), each at ``--flood-datagrams-hz``. Per window: ticks, deadline
+   misses and their share, and the share of the legitimate samples that got through (the
+   samples the service's input receiver accepted whose time stamp is the sender's).
+
 Goals (issue 6): compute p99 under 200 us with the classical washout; at 500 Hz, period
 jitter p99 under 0.5 ms and deadline misses under 0.1 %. The machine may be shared: the load
 average is reported with the figures.
 
 Run: python benchmarks/service.py [--seconds S] [--ticks N] [--rates 100,250,500] [--realtime]
+[--flood | --flood-only] [--flood-seconds S] [--flood-rate-hz HZ] [--flood-datagrams-hz N]
 
 With ``--realtime`` each rate runs a second time the way a rig installation would set it up:
 the service pinned to CPU 0 under ``SCHED_FIFO`` (``service.realtime_priority``,
@@ -35,8 +45,12 @@ if sys.path and os.path.abspath(sys.path[0]) == os.path.dirname(os.path.abspath(
 
 import argparse
 import json
+import math
+import socket
 import struct
+import threading
 import time
+import zlib
 from dataclasses import replace
 
 import numpy as np
@@ -48,6 +62,7 @@ from seacue.platform.codec import Phase
 from seacue.platform.mockproc import MockRigProcess
 from seacue.platform.native import Fault, Feedback, RigState, encode_feedback
 from seacue.service.config import ServiceConfig
+from seacue.service.motioninput import encode_motion
 from seacue.service.runner import ServiceRunner
 from seacue.service.sources import ShipSource
 from seacue.ship.simulation import scenario_preset
@@ -177,6 +192,170 @@ def run_at(rate_hz: float, seconds: float, realtime: bool) -> dict[str, object]:
     }
 
 
+class _Legit(threading.Thread):
+    """The legitimate simulator: v1 datagrams at ``rate_hz``, in sequence, a slow roll; the
+    sample's time stamp (``t_us``) identifies it. Records ``(send time, t_us)``."""
+
+    def __init__(self, port: int, rate_hz: float = 100.0, max_s: float = 120.0) -> None:
+        super().__init__(daemon=True)
+        self.addr = ("127.0.0.1", port)
+        self.period = 1.0 / rate_hz
+        self.max_s = max_s
+        self.halt = threading.Event()
+        self.sent: list[tuple[float, int]] = []
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.bind(("127.0.0.1", 0))
+
+    def run(self) -> None:
+        t0 = time.monotonic()
+        k = 0
+        while not self.halt.is_set() and time.monotonic() - t0 < self.max_s:
+            t = time.monotonic() - t0
+            roll = 0.05 * math.sin(0.6 * t)
+            t_us = k * 10_000 + 1
+            f = (0.0, -9.80665 * math.sin(roll), -9.80665 * math.cos(roll))
+            data = encode_motion(k + 1, t_us, f, (0.03 * math.cos(0.6 * t), 0, 0), (roll, 0, 0))
+            self.sock.sendto(data, self.addr)
+            self.sent.append((time.monotonic(), t_us))
+            k += 1
+            time.sleep(max(0.0, t0 + k * self.period - time.monotonic()))
+        self.sock.close()
+
+
+def _junk() -> list[bytes]:
+    d = bytearray(encode_motion(1, 0, (0, 0, -9.8), (0, 0, 0), (0, 0, 0)))
+    d[-1] ^= 0xFF  # bad CRC
+    return [bytes(d)]
+
+
+def _valid_looking() -> list[bytes]:
+    line = b'{"f": [0.5, 0.0, -9.8], "omega": [0.0, 0.0, 0.0], "euler": [0.1, 0.0, 0.0]}\n'
+    body = struct.pack("<4sIQ9f", b"SQM1", 1, 1, 0.5, 0.0, -9.8, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0)
+    return [line, body + struct.pack("<I", zlib.crc32(body))]  # old seq 1
+
+
+def _flood(port: int, datagrams: list[bytes], rate: float, until: float) -> int:
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    t0 = time.monotonic()
+    n = 0
+    while time.monotonic() < until:
+        due = int((time.monotonic() - t0) * rate)
+        while n < due:
+            try:
+                s.sendto(datagrams[n % len(datagrams)], ("127.0.0.1", port))
+            except OSError:
+                pass
+            n += 1
+        time.sleep(0.0005)
+    s.close()
+    return n
+
+
+def flood_run(rate_hz: float, seconds: float, datagrams_hz: float) -> dict[str, object]:
+    """The flood case (module docstring, 3.)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        src_port = s.getsockname()[1]
+    with MockRigProcess(["--ramp-speed", "0.5"]) as rig:
+        base = ServiceConfig()
+        cfg = replace(
+            base,
+            rate_hz=rate_hz,
+            duration_s=0.0,
+            status_interval_s=0.0,
+            source=replace(
+                base.source, kind="udp", listen=("127.0.0.1", src_port), resample="hold"
+            ),
+            link=replace(base.link, url=f"udp://127.0.0.1:{rig.port}"),
+            engage=replace(base.engage, soft_start_s=1.0, park_fade_s=0.5),
+        )
+        runner = ServiceRunner(cfg)
+        accepted: list[int] = []
+        src = runner.source
+        receiver = getattr(src, "receiver", None)
+        if receiver is not None:  # count the legitimate samples the receiver accepted
+            accept = receiver.accept
+
+            def _accept(data: bytes, *a: object, **kw: object) -> object:
+                msg = accept(data, *a, **kw)
+                if msg is not None and getattr(msg, "t_us", None) is not None:
+                    accepted.append(int(msg.t_us))
+                return msg
+
+            receiver.accept = _accept  # type: ignore[method-assign]
+        legit = _Legit(src_port)
+        windows: list[dict[str, object]] = []
+
+        def drive() -> None:
+            t_end = time.monotonic() + 60.0
+            while time.monotonic() < t_end and not (
+                runner.session.phase is Phase.RUNNING and runner._fade.gain >= 1.0
+            ):
+                time.sleep(0.05)
+            span = seconds / 3.0
+            for name, data in (
+                ("none", None),
+                ("junk", _junk()),
+                ("valid_looking", _valid_looking()),
+            ):
+                sched = runner.scheduler
+                t0, k0, m0 = time.monotonic(), sched.ticks, sched.deadline_misses
+                n = _flood(src_port, data, datagrams_hz, t0 + span) if data else 0
+                if not data:
+                    time.sleep(span)
+                windows.append(
+                    {
+                        "flood": name,
+                        "t": (t0, time.monotonic()),
+                        "datagrams": n,
+                        "ticks": sched.ticks - k0,
+                        "deadline_misses": sched.deadline_misses - m0,
+                    }
+                )
+            runner.request_stop("end of the flood case")
+
+        legit.start()
+        driver = threading.Thread(target=drive, daemon=True)
+        driver.start()
+        try:
+            res = runner.run()
+        finally:
+            runner.transport.close()
+            legit.halt.set()
+            legit.join(5)
+            driver.join(5)
+        rig.stop()
+    got = set(accepted)
+    out_windows = []
+    for w in windows:
+        t0, t1 = w.pop("t")  # type: ignore[misc]
+        mine = [tu for ts, tu in legit.sent if t0 <= ts < t1 - 0.05]  # (in flight at the end)
+        through = sum(1 for tu in mine if tu in got)
+        ticks = int(w["ticks"])  # type: ignore[arg-type]
+        out_windows.append(
+            {
+                **w,
+                "flood_rate_hz": round(int(w["datagrams"]) / (t1 - t0), 1),  # type: ignore[arg-type]
+                "miss_share": int(w["deadline_misses"]) / max(1, ticks),  # type: ignore[arg-type]
+                "legit_sent": len(mine),
+                "legit_through": through,
+                "legit_share": through / max(1, len(mine)),
+            }
+        )
+    return {
+        "rate_hz": rate_hz,
+        "legit_rate_hz": 100.0,
+        "counted_by": "input receiver" if receiver is not None else "nothing (no receiver)",
+        "windows": out_windows,
+        "rig_final_state": res["rig_final_state"],
+        "exit_code": res["exit_code"],
+        "source": res["source"],
+        "input_rejected": res.get("input_rejected"),
+        "deadline_misses_total": res["deadline_misses"],
+    }
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=60.0, help="length of each run [s]")
@@ -188,7 +367,30 @@ def main() -> None:
         help="also run each rate pinned to CPU 0 under SCHED_FIFO 50, the mock rig on "
         "CPU 1 (needs the right to set real-time priority)",
     )
+    ap.add_argument("--flood", action="store_true", help="also run the input flood case")
+    ap.add_argument("--flood-only", action="store_true", help="run only the input flood case")
+    ap.add_argument(
+        "--flood-seconds", type=float, default=20.0, help="flood case: three windows [s]"
+    )
+    ap.add_argument("--flood-rate-hz", type=float, default=500.0, help="flood case: service rate")
+    ap.add_argument(
+        "--flood-datagrams-hz",
+        type=float,
+        default=20_000.0,
+        help="flood case: flood datagrams per second",
+    )
     args = ap.parse_args()
+    if args.flood_only or args.flood:
+        flood = flood_run(args.flood_rate_hz, args.flood_seconds, args.flood_datagrams_hz)
+    if args.flood_only:
+        out_f = {
+            "cpu_count": os.cpu_count(),
+            "load_average_1min_start": round(os.getloadavg()[0], 2),
+            "flood": flood,
+            "load_average_1min_end": round(os.getloadavg()[0], 2),
+        }
+        print(json.dumps(out_f, indent=2))
+        return
     out: dict[str, object] = {
         "cpu_count": os.cpu_count(),
         "load_average_1min_start": round(os.getloadavg()[0], 2),
@@ -197,6 +399,7 @@ def main() -> None:
         "runs_realtime": [run_at(float(r), args.seconds, True) for r in args.rates.split(",")]
         if args.realtime
         else None,
+        "flood": flood if args.flood else None,
         "goals": {
             "compute_p99_us": 200.0,
             "jitter_p99_ms_at_500hz": 0.5,
