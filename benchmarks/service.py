@@ -17,8 +17,9 @@
    (vehicle-motion input v1, in sequence), against a mock rig; once the cue is fully in, three
    equal windows of ``--flood-seconds`` / 3 each: no flood, a junk flood (bad-CRC datagrams)
    and a valid-looking flood (well-formed JSON lines without seq, and v1 datagrams with an old
-   seq, from another peer), each at ``--flood-datagrams-hz``. Per window: ticks, deadline
-   misses and their share, and the share of the legitimate samples that got through (the
+   seq, from another peer), each at ``--flood-datagrams-hz`` from another process. Per window:
+   ticks, slots (ticks due), deadline misses and their share, the share of the slots skipped
+   after late ticks, and the share of the legitimate samples that got through (the
    samples the service's input receiver accepted whose time stamp is the sender's).
 
 Goals (issue 6): compute p99 under 200 us with the classical washout; at 500 Hz, period
@@ -48,6 +49,7 @@ import json
 import math
 import socket
 import struct
+import subprocess
 import threading
 import time
 import zlib
@@ -212,7 +214,7 @@ class _Legit(threading.Thread):
         while not self.halt.is_set() and time.monotonic() - t0 < self.max_s:
             t = time.monotonic() - t0
             roll = 0.05 * math.sin(0.6 * t)
-            t_us = k * 10_000 + 1
+            t_us = (k + 1) * 10_000 + 7  # (never the flood's time stamp, 3)
             f = (0.0, -9.80665 * math.sin(roll), -9.80665 * math.cos(roll))
             data = encode_motion(k + 1, t_us, f, (0.03 * math.cos(0.6 * t), 0, 0), (roll, 0, 0))
             self.sock.sendto(data, self.addr)
@@ -230,26 +232,44 @@ def _junk() -> list[bytes]:
 
 def _valid_looking() -> list[bytes]:
     line = b'{"f": [0.5, 0.0, -9.8], "omega": [0.0, 0.0, 0.0], "euler": [0.1, 0.0, 0.0]}\n'
-    body = struct.pack("<4sIQ9f", b"SQM1", 1, 1, 0.5, 0.0, -9.8, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0)
+    body = struct.pack("<4sIQ9f", b"SQM1", 1, 3, 0.5, 0.0, -9.8, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0)
     return [line, body + struct.pack("<I", zlib.crc32(body))]  # old seq 1
 
 
-def _flood(port: int, datagrams: list[bytes], rate: float, until: float) -> int:
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    t0 = time.monotonic()
-    n = 0
-    while time.monotonic() < until:
-        due = int((time.monotonic() - t0) * rate)
-        while n < due:
-            try:
-                s.sendto(datagrams[n % len(datagrams)], ("127.0.0.1", port))
-            except OSError:
-                pass
-            n += 1
-        time.sleep(0.0005)
-    s.close()
-    return n
+#: The flooder, run as its own process (in this one it would compete with the service loop for
+#: the interpreter): argv = port, datagrams per second, seconds, hex datagrams...
+_FLOODER = """
+import socket, sys, time
+port, rate, seconds = int(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3])
+data = [bytes.fromhex(h) for h in sys.argv[4:]]
+s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+s.bind(("127.0.0.1", 0))
+t0 = time.monotonic()
+n = 0
+while time.monotonic() - t0 < seconds:
+    due = int((time.monotonic() - t0) * rate)
+    while n < due:
+        try:
+            s.sendto(data[n % len(data)], ("127.0.0.1", port))
+        except OSError:
+            pass
+        n += 1
+    time.sleep(0.0005)
+print(n)
+"""
+
+
+def _flood(port: int, datagrams: list[bytes], rate: float, seconds: float) -> int:
+    """Flood ``port`` from another process; returns the number of datagrams sent."""
+    out = subprocess.run(
+        [sys.executable, "-c", _FLOODER, str(port), str(rate), str(seconds)]
+        + [d.hex() for d in datagrams],
+        capture_output=True,
+        text=True,
+        timeout=seconds + 30.0,
+        check=True,
+    )
+    return int(out.stdout.strip() or 0)
 
 
 def flood_run(rate_hz: float, seconds: float, datagrams_hz: float) -> dict[str, object]:
@@ -301,7 +321,7 @@ def flood_run(rate_hz: float, seconds: float, datagrams_hz: float) -> dict[str, 
             ):
                 sched = runner.scheduler
                 t0, k0, m0 = time.monotonic(), sched.ticks, sched.deadline_misses
-                n = _flood(src_port, data, datagrams_hz, t0 + span) if data else 0
+                n = _flood(src_port, data, datagrams_hz, span) if data else 0
                 if not data:
                     time.sleep(span)
                 windows.append(
@@ -310,6 +330,7 @@ def flood_run(rate_hz: float, seconds: float, datagrams_hz: float) -> dict[str, 
                         "t": (t0, time.monotonic()),
                         "datagrams": n,
                         "ticks": sched.ticks - k0,
+                        "slots": round((time.monotonic() - t0) * rate_hz),
                         "deadline_misses": sched.deadline_misses - m0,
                     }
                 )
@@ -338,6 +359,7 @@ def flood_run(rate_hz: float, seconds: float, datagrams_hz: float) -> dict[str, 
                 **w,
                 "flood_rate_hz": round(int(w["datagrams"]) / (t1 - t0), 1),  # type: ignore[arg-type]
                 "miss_share": int(w["deadline_misses"]) / max(1, ticks),  # type: ignore[arg-type]
+                "slots_skipped_share": 1.0 - ticks / max(1, int(w["slots"])),  # type: ignore[arg-type]
                 "legit_sent": len(mine),
                 "legit_through": through,
                 "legit_share": through / max(1, len(mine)),
