@@ -421,11 +421,13 @@ class JsonSender(Sender):
         return (json.dumps(obj) + "\n").encode()
 
 
-def flood(port, datagrams, rate_hz, seconds, halt=None):
-    """Send ``datagrams`` (cycled) at ``rate_hz`` for ``seconds`` from a fresh socket, in
-    bursts of 1 ms; returns the number sent."""
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
+def flood(port, datagrams, rate_hz, seconds, halt=None, sock=None):
+    """Send ``datagrams`` (cycled) at ``rate_hz`` for ``seconds`` from a fresh socket (or
+    from ``sock``, which is left open), in bursts of 1 ms; returns the number sent."""
+    own = sock is None
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM) if own else sock
+    if own:
+        s.bind(("127.0.0.1", 0))
     t0 = time.monotonic()
     n = 0
     try:
@@ -439,5 +441,6 @@ def flood(port, datagrams, rate_hz, seconds, halt=None):
                 n += 1
             time.sleep(0.001)
     finally:
-        s.close()
+        if own:
+            s.close()
     return n

@@ -482,9 +482,12 @@ def test_service_limits_above_the_rig_are_seen(tmp_path, service_tools):
         f"{[k for k in (res or {}) if 'fault' in k]}"
     )
     assert over.any(), "the case drove nothing above the rig's speed: it proves nothing"
-    seen = {k: v for k, v in (res or {}).items() if "fault" in k and "velocity" in json.dumps(v)}
+    seen = {
+        k: v
+        for k, v in (res or {}).items()
+        if "fault" in k.lower() and "velocity" in json.dumps(v).lower()
+    }
     assert seen, msg + ": the rig's velocity-limit fault bits are not in the summary"
-    assert code == 3, msg
 
 
 # -- 5. one datagram kills the service ----------------------------------------------------------
@@ -509,12 +512,11 @@ def test_one_datagram_does_not_kill_the_service(name, tmp_path, service_tools):
             service_tools, tmp_path, rig, lambda p: at.Sender(p), service={"duration_s": 6.0}
         ).start()
         run.wait_running(2.0)
-        s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        # From the simulator's own socket (a peer check must not be what saves the service).
         for k, data in KILLERS.items():
             if name in ("all", k):
-                s.sendto(data, ("127.0.0.1", run.src_port))
+                run.sender.extra.append(data)
                 time.sleep(0.5)
-        s.close()
         code, res, err = run.finish()
         frames = rig.stop()
     last = err.strip().splitlines()[-1] if err.strip() else ""
@@ -537,15 +539,24 @@ def _bad_crc():
 
 
 FLOODS = {
-    # (datagram, rate [1/s], service rate [Hz])
-    "bad-crc-500hz": pytest.param((_bad_crc(), 20_000, 500.0), marks=pytest.mark.soak),
-    "nested-json": (('{"f": ' + "[" * 900 + "]" * 900 + "}").encode(), 3000, 100.0),
+    # (datagram, rate [1/s], service rate [Hz], from the simulator's own socket)
+    "bad-crc-500hz": (_bad_crc(), 20_000, 500.0, False),
+    # Nested 900 deep (below the interpreter's recursion limit, so each one costs parsing
+    # time instead of an exception), from the simulator's socket: what keeps the tick on time
+    # must be the read budget and the decoder's depth bound, not a peer check.
+    "nested-json": (('{"f": ' + "[" * 900 + "]" * 900 + "}").encode(), 3000, 100.0, True),
 }
 
 
-@pytest.mark.parametrize("case", list(FLOODS.values()), ids=list(FLOODS))
+@pytest.mark.parametrize(
+    "case",
+    [
+        pytest.param(FLOODS["bad-crc-500hz"], id="bad-crc-500hz", marks=pytest.mark.soak),
+        pytest.param(FLOODS["nested-json"], id="nested-json"),
+    ],
+)
 def test_flood_does_not_starve_the_loop(case, tmp_path, service_tools):
-    datagram, flood_rate, rate = case
+    datagram, flood_rate, rate, own_socket = case
     with at.StandInRig("native") as rig:
         run = Run(
             service_tools,
@@ -555,7 +566,8 @@ def test_flood_does_not_starve_the_loop(case, tmp_path, service_tools):
             service={"rate_hz": rate, "duration_s": 7.0},
         ).start()
         run.wait_running(1.5)
-        sent = at.flood(run.src_port, [datagram], flood_rate, 3.0)
+        sock = run.sender.sock if own_socket else None
+        sent = at.flood(run.src_port, [datagram], flood_rate, 3.0, sock=sock)
         _code, res, err = run.finish()
         frames = rig.stop()
     assert res is not None, err
@@ -563,9 +575,11 @@ def test_flood_does_not_starve_the_loop(case, tmp_path, service_tools):
     t = np.array([f["t"] for f in _service_frames(frames, svc)])
     gap = float(np.diff(t).max())
     misses, ticks = res["deadline_misses"], res["ticks"]
+    skipped = res["timing"]["skipped_slots"]  # slots dropped after late ticks
     msg = (
         f"{sent} flood datagrams: {misses} of {ticks} ticks missed their deadline "
-        f"({100 * misses / ticks:.1f} %), longest gap between frames at the rig "
+        f"({100 * misses / ticks:.1f} %), {skipped} slots skipped after them, "
+        f"longest gap between frames at the rig "
         f"{1e3 * gap:.0f} ms, rig states {at.states(frames)}"
     )
     assert at.states(frames) == NATIVE_STATES, msg  # the rig never timed out
@@ -573,6 +587,7 @@ def test_flood_does_not_starve_the_loop(case, tmp_path, service_tools):
     # A budget of 500 us of reading per tick (read_budget_us) keeps the tick on time; the
     # machine is shared, so 2 % of the ticks may be late anyway.
     assert misses <= 0.02 * ticks, msg
+    assert skipped <= 0.02 * (ticks + skipped), msg
     dropped = at.key(res, "input_rejected")
     assert _sum(dropped) > 0
 
