@@ -910,3 +910,47 @@ def test_status_line_shows_no_data_and_the_true_phase(tmp_path, service_tools):
     assert any("soft_start" in ln for ln in status), "the soft start is shown as running"
     assert any("park_fade" in ln for ln in status), "the park fade is shown as running"
     assert "source stale" not in err, "a normal end logged a stale-source warning"
+
+
+# -- the tools themselves -----------------------------------------------------------------------
+
+
+def test_check_motion_flags_a_jump_and_passes_a_limited_ramp():
+    dt = 0.01
+    # A ramp at 0.9 v_max with the acceleration within a_max: nothing to flag.
+    n = 40  # 0.13 m from home: inside the stroke
+    v = np.minimum(np.arange(n) * GEOM.max_acceleration * dt * 0.9, 0.9 * GEOM.max_velocity)
+    x = HOME[0] + np.cumsum(v) * dt
+    lengths = np.repeat(x[:, None], 6, axis=1).astype(np.float32).astype(float)
+    m = at.Motion(np.arange(n) * dt, lengths, dt)
+    assert at.check_motion(m) == []
+    # The same with one frame held and then caught up (hold-then-jump): flagged.
+    held = lengths.copy()
+    held[20:30] = held[19]
+    bad = at.check_motion(at.Motion(np.arange(n) * dt, held, dt))
+    assert len(bad) == 2 and "frame steps above v_max*dt" in bad[0], bad
+    assert at.Motion(np.arange(n) * dt, held, dt).step.max() == pytest.approx(
+        float(np.max(lengths[30] - lengths[19])), abs=1e-12
+    )
+
+
+def test_standin_records_what_it_receives():
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    s.settimeout(2.0)
+    me = s.getsockname()
+    lengths = tuple(float(v) for v in HOME + 0.001)
+    with at.StandInRig("native", behaviour="stuck") as rig:
+        s.sendto(b"junk", ("127.0.0.1", rig.port))
+        s.sendto(encode_command(Command(7, 0, Kind.LENGTHS, lengths)), ("127.0.0.1", rig.port))
+        replies = [s.recv(100), s.recv(100)]  # the rig answers every datagram
+        assert at.wait_for(lambda: len(rig.records()) >= 2, 5.0)
+        frames = rig.stop()
+    s.close()
+    assert len(replies[0]) == 48 and frames[0]["kind"] == "bad" and not frames[0]["applied"]
+    f = frames[1]
+    assert f["kind"] == "lengths" and f["seq"] == 7 and f["applied"]
+    assert tuple(f["addr"]) == me and f["state"] == "ENGAGING"
+    # float32 on the wire: the recorded lengths are the sent ones to within 1.2e-7 m.
+    assert np.allclose(f["lengths"], lengths, atol=1.2e-7, rtol=0)
+    assert rig.summary["accepted"] == 1 and rig.summary["behaviour"] == "stuck"
