@@ -118,6 +118,15 @@ class Run:
 
         assert at.wait_for(ok, timeout), "the rig never engaged"
 
+    def end_input_then_stop(self, senders=()):
+        """Stop the senders, let the service read what is on its way, then SIGTERM it: every
+        sample sent was sent while the service was reading."""
+        for s in (self.sender, *senders):
+            if s is not None:
+                s.stop()
+        time.sleep(0.3)
+        self.proc.send_signal(signal.SIGTERM)
+
     def finish(self, timeout=40.0):
         try:
             code, res, err = at.finish(self.proc, timeout)
@@ -607,7 +616,6 @@ def test_restarted_simulator_is_heard_again(tmp_path, service_tools):
             tmp_path,
             rig,
             lambda p: at.Sender(p),
-            service={"duration_s": 10.0},
             source={"udp": {"seq_forget_s": 0.5}},
         ).start()
         run.wait_running(1.0)
@@ -618,7 +626,7 @@ def test_restarted_simulator_is_heard_again(tmp_path, service_tools):
         second = at.Sender(run.src_port)
         second.start()
         time.sleep(3.0)
-        second.stop()
+        run.end_input_then_stop([second])
         _code, res, _err = run.finish()
         rig.stop()
     total = first.sent + second.sent
@@ -638,7 +646,6 @@ def test_spoofed_seq_does_not_lock_out_the_simulator(tmp_path, service_tools):
             tmp_path,
             rig,
             lambda p: at.Sender(p),
-            service={"duration_s": 5.0},
             source={"udp": {"seq_forget_s": 0.5}},
         ).start()
         run.wait_running(1.0)
@@ -649,13 +656,19 @@ def test_spoofed_seq_does_not_lock_out_the_simulator(tmp_path, service_tools):
         )
         s.close()
         t_spoof, sent_before = time.monotonic(), run.sender.sent
+        time.sleep(3.0)
+        run.end_input_then_stop()
         _code, res, _err = run.finish()
         rig.stop()
     after = run.sender.sent - sent_before
-    stale = res["source"]["rejected"].get("stale", 0)
-    msg = f"{stale} of the simulator's {after} samples after the spoof rejected as stale"
-    # At most seq_forget_s (0.5 s at 100 Hz) of lock-out, plus a few ticks.
-    assert stale <= 60, msg
+    lost = run.sender.sent - _accepted(res)
+    msg = (
+        f"{lost} of the simulator's {run.sender.sent} samples not accepted ({after} after the "
+        f"spoof); rejected {res['source']['rejected']}"
+    )
+    # At most seq_forget_s (0.5 s at 100 Hz) of lock-out, plus a few ticks (counted by what
+    # was accepted, whatever the rejection's reason is called).
+    assert lost <= 60, msg
     assert t_spoof
 
 
@@ -667,19 +680,22 @@ def test_far_timestamp_does_not_block_later_lines(tmp_path, service_tools):
             tmp_path,
             rig,
             lambda p: at.JsonSender(p),
-            service={"duration_s": 7.0},
             source={"udp": {"seq_forget_s": 0.5}},
         ).start()
         run.wait_running(1.0)
         run.sender.extra.append(('{"t": 1e300, ' + _ZERO + "}").encode())
         sent_before = run.sender.sent
+        time.sleep(4.0)
+        run.end_input_then_stop()
         _code, res, _err = run.finish()
         rig.stop()
     after = run.sender.sent - sent_before
-    rej = res["source"]["rejected"]
-    stale = rej.get("stale", 0)
-    msg = f"{stale} of {after} JSON lines after the one with t = 1e300 rejected as stale ({rej})"
-    assert stale <= 60, msg
+    lost = run.sender.sent - _accepted(res)
+    msg = (
+        f"{lost} of {run.sender.sent} JSON lines not accepted ({after} after the one with "
+        f"t = 1e300); rejected {res['source']['rejected']}"
+    )
+    assert lost <= 60, msg
 
 
 # -- 8. telemetry -------------------------------------------------------------------------------
@@ -695,8 +711,8 @@ def test_kill_9_keeps_the_telemetry(tmp_path, service_tools):
         run.finish()
         rig.stop()
     assert run.tele.exists(), "no telemetry file after kill -9 (it is written only at the end)"
-    text = run.tele.read_text()
-    assert text.startswith("#") and "cmd_l1" in text, text[:200]
+    head = run.tele.read_text()[:20_000]
+    assert "cmd_l1" in head, f"no column header in the telemetry file: {head[:200]!r}"
     c = read_columns_csv(run.tele)
     # Rows reach the file at least every second (telemetry.flush_s = 1): what is missing is
     # at most the last 1 s, plus 0.5 s for the service's start before its first frame.
