@@ -43,6 +43,7 @@ import signal
 import socket
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -58,7 +59,6 @@ from seacue.platform.native import Kind, RigState, decode_command
 from seacue.platform.template import TemplateCodec, TemplateConfig, TemplateDecoder
 
 BEHAVIOURS = ("normal", "stuck", "silent-after-engage")
-_ENGAGED = {"native": "ENGAGED", "moog": "ENGAGED", "template": "ENGAGED"}
 
 
 class StuckRig(MockRig):
@@ -67,10 +67,7 @@ class StuckRig(MockRig):
     def feedback(self, now: float):  # type: ignore[no-untyped-def]
         fb = super().feedback(now)
         if self.state is RigState.ENGAGED:
-            home = tuple(float(v) for v in self.geometry.home_lengths)
-            from dataclasses import replace
-
-            fb = replace(fb, lengths=home)
+            fb = replace(fb, lengths=tuple(float(v) for v in self.geometry.home_lengths))
         return fb
 
 
@@ -236,11 +233,11 @@ def main(argv: list[str] | None = None) -> int:
                         replies += 1
             now = time.monotonic()
             if not silent:
-                state = _state_name(rig)
-                if state == _ENGAGED[args.protocol]:
+                # (ENGAGED is the state's name in all three mock rigs.)
+                if _state_name(rig) == "ENGAGED":
                     engaged_at = engaged_at if engaged_at is not None else now
-                elif args.protocol == "native":
-                    engaged_at = None if state != "ENGAGED" else engaged_at
+                else:
+                    engaged_at = None
                 if (
                     args.behaviour == "silent-after-engage"
                     and engaged_at is not None
