@@ -74,19 +74,20 @@ GEOM = StewartGeometry.default()
 
 class _EchoRig:
     """An in-process stand-in for a native rig that costs next to nothing: it answers every
-    command with an ENGAGED feedback that acknowledges its seq (so the tick is timed without
-    a rig simulation or a network)."""
+    command with an ENGAGED feedback that acknowledges its seq and reports the commanded
+    lengths as measured (a rig that follows exactly, so the following-error check is quiet;
+    the tick is timed without a rig simulation or a network)."""
 
     def __init__(self) -> None:
         self.inbox: list[bytes] = []
         self.t_us = 0
-        self.lengths = tuple(GEOM.home_lengths.tolist())
 
     def send(self, data: bytes) -> None:
         seq = struct.unpack_from("<I", data, 4)[0]
+        lengths = struct.unpack_from("<6f", data, 20)
         self.t_us += 1000
         self.inbox.append(
-            encode_feedback(Feedback(seq, self.t_us, RigState.ENGAGED, Fault.NONE, 0, self.lengths))
+            encode_feedback(Feedback(seq, self.t_us, RigState.ENGAGED, Fault.NONE, 0, lengths))
         )
 
     def receive(self, max_messages: int = 64) -> list[bytes]:

@@ -110,7 +110,8 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
         description="The main job: read vehicle motion (built-in ship simulator, UDP input or "
         "a replay), wash it out, limit it and stream it to the rig at a fixed rate until "
         "SIGINT/SIGTERM, the configured duration or the end of a replay; then fade to neutral "
-        "and park. Exit status: 0 parked, 2 bad config, 3 a fault was latched, 4 not parked.",
+        "and park. Exit status: 0 parked, 2 bad config, 3 a fault was latched, 4 not parked, "
+        "5 every input sample was rejected (docs/safety.md).",
     )
     p.add_argument("--config", metavar="FILE", help="service TOML (seacue config example)")
     p.add_argument("--source", metavar="URL", help="listen for vehicle motion: udp://HOST:PORT")
@@ -159,6 +160,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
             f"{res['stop_reason']}; rig {res['rig_final_state']}; "
             f"{res['deadline_misses']} deadline misses; {res['held_unsafe']} unsafe holds"
         )
+        for label, key in (
+            ("input rejected", "input_rejected"),
+            ("codec refusals", "codec_refusals"),
+            ("gate interventions", "gate_interventions"),
+            ("rig faults seen", "rig_faults"),
+        ):
+            if res.get(key):
+                items = sorted(res[key].items(), key=lambda kv: -kv[1])
+                print(f"  {label}: " + ", ".join(f"{k} {v}" for k, v in items))
+        if res.get("error") or res.get("session_error"):
+            print(f"  fault: {res.get('error') or res.get('session_error')}")
     return int(res["exit_code"])
 
 
@@ -641,6 +653,84 @@ def _add_rig(sub: argparse._SubParsersAction) -> None:
     )
     info.add_argument("--json", action="store_true", help="print one JSON object")
     info.set_defaults(handler=_cmd_rig_info)
+    jog = rs.add_parser(
+        "jog",
+        help="move one DOF or one actuator slowly, to commission a rig",
+        description="Commissioning: moves one DOF (--dof NAME --amplitude A) or one actuator "
+        "(--actuator N --amplitude-m A) along a slow sine through the whole safety chain of "
+        "'seacue run' (engage, soft start, limits, last gate, park), printing the commanded "
+        "and measured lengths side by side; the summary gives, per actuator, the range of "
+        "both and their correlation (a swapped actuator moves the wrong one; a reversed one "
+        "correlates negatively). Amplitudes whose motion leaves the workspace are refused "
+        "before anything moves. Uses the [rig], [link], [limits] and [engage] tables of "
+        "--config. Exit status as 'seacue run'.",
+    )
+    jog.add_argument("--config", metavar="FILE", help="the service config (seacue config example)")
+    jog.add_argument("--rig", metavar="URL", help="override link.url")
+    what = jog.add_mutually_exclusive_group(required=True)
+    what.add_argument(
+        "--dof", choices=("surge", "sway", "heave", "roll", "pitch", "yaw"), help="the DOF"
+    )
+    what.add_argument("--actuator", type=int, metavar="N", help="the actuator, 1..6")
+    jog.add_argument(
+        "--amplitude",
+        type=float,
+        metavar="A",
+        help="with --dof: amplitude in degrees (roll, pitch, yaw) or metres (surge, sway, heave)",
+    )
+    jog.add_argument(
+        "--amplitude-m", type=float, metavar="A", help="with --actuator: length amplitude [m]"
+    )
+    jog.add_argument(
+        "--period-s", type=float, default=10.0, metavar="T", help="period of the sine [s] (10)"
+    )
+    jog.add_argument("--cycles", type=int, default=3, metavar="N", help="periods to run (3)")
+    jog.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    jog.set_defaults(handler=_cmd_rig_jog)
+
+
+def _cmd_rig_jog(args: argparse.Namespace) -> int:
+    import math
+
+    from seacue.errors import ConfigError
+    from seacue.service.config import ServiceConfig, load_config
+    from seacue.service.jog import run_jog
+
+    cfg = load_config(args.config) if args.config else ServiceConfig()
+    cfg = cfg.with_overrides(rig=args.rig)
+    if args.dof is not None:
+        if args.amplitude is None or args.amplitude_m is not None:
+            raise ConfigError("rig jog: --dof takes --amplitude (deg or m), not --amplitude-m")
+        angle = args.dof in ("roll", "pitch", "yaw")
+        kw: dict[str, Any] = {
+            "dof": args.dof,
+            "amplitude": math.radians(args.amplitude) if angle else args.amplitude,
+        }
+    else:
+        if args.amplitude_m is None or args.amplitude is not None:
+            raise ConfigError("rig jog: --actuator takes --amplitude-m (m), not --amplitude")
+        kw = {"actuator": args.actuator, "amplitude_m": args.amplitude_m}
+    if not _preflight(cfg):
+        return 2
+
+    def status(line: str) -> None:
+        sys.stderr.write(line + "\n")
+        sys.stderr.flush()
+
+    res = run_jog(cfg, status=status, cycles=args.cycles, period_s=args.period_s, **kw)
+    if args.json:
+        _print_json(res)
+    else:
+        j = res["jog"]
+        print(f"seacue rig jog: stopped by {res['stop_reason']}; rig {res['rig_final_state']}")
+        if "measured_range_m" in j:
+            print(f"{'actuator':<10}{'commanded':>12}{'measured':>12}{'correlation':>13}")
+            for i in range(6):
+                c = j["correlation"][i]
+                cmd, meas = j["commanded_range_m"][i], j["measured_range_m"][i]
+                corr = "-" if c is None else f"{c:.3f}"
+                print(f"{i + 1:<10}{cmd:>12.4f}{meas:>12.4f}{corr:>13}")
+    return int(res["exit_code"])
 
 
 def _cmd_rig_info(args: argparse.Namespace) -> int:
