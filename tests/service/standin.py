@@ -64,8 +64,8 @@ BEHAVIOURS = ("normal", "stuck", "silent-after-engage")
 class StuckRig(MockRig):
     """A native mock rig whose measured lengths stay at home once ENGAGED."""
 
-    def feedback(self, now: float):  # type: ignore[no-untyped-def]
-        fb = super().feedback(now)
+    def feedback(self, now: float, peer: object = None):  # type: ignore[no-untyped-def]
+        fb = super().feedback(now, peer)
         if self.state is RigState.ENGAGED:
             fb = replace(fb, lengths=tuple(float(v) for v in self.geometry.home_lengths))
         return fb
@@ -209,7 +209,7 @@ def main(argv: list[str] | None = None) -> int:
                 items = reader.read(data)
                 applied = False
                 if not silent and park_deadline is None:
-                    applied = rig.handle_input(data, now)
+                    applied = rig.handle_input(data, now, peer=addr)
                     if applied:
                         last_sender = addr
                 elif not silent:
@@ -227,7 +227,7 @@ def main(argv: list[str] | None = None) -> int:
                     rec.write(json.dumps(item) + "\n")
                 rec.flush()
                 if not silent:
-                    reply = rig.reply(now)
+                    reply = rig.reply(now, addr)
                     if reply:
                         sock.sendto(reply, addr)
                         replies += 1
@@ -248,7 +248,7 @@ def main(argv: list[str] | None = None) -> int:
                     rec.flush()
             if not silent and now >= next_feedback:
                 rig.advance(now)
-                reply = rig.reply(now) if last_sender is not None else b""
+                reply = rig.reply(now, last_sender) if last_sender is not None else b""
                 if reply:
                     sock.sendto(reply, last_sender)
                     replies += 1

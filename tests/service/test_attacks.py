@@ -36,7 +36,6 @@ sys.path.insert(0, str(Path(__file__).parent))
 import attack_tools as at
 
 from seacue.frames import G
-from seacue.motion import read_columns_csv
 from seacue.platform.moog import (
     CommandMode,
     MoogFault,
@@ -55,6 +54,7 @@ from seacue.platform.native import (
     encode_feedback,
 )
 from seacue.service.motioninput import encode_motion
+from seacue.service.telemetry import read_telemetry
 
 pytestmark = pytest.mark.slow
 
@@ -194,8 +194,13 @@ def test_codec_refusal_never_makes_a_step(case, tmp_path, service_tools):
     bad = at.check_motion(m, tol=tol, what=f"{case}: frames at the rig")
     assert not bad, "\n".join(bad)
     assert code == 0, err[-2000:]
+    # The limits know what the codec carries (the Moog envelope as a pose box, the template
+    # range as the length band): the envelope binds, and nothing is left to refuse.
     refusals = at.key(res, "codec_refusals")
-    assert _sum(refusals) > 0, f"the codec refused nothing: {refusals}"
+    assert _sum(refusals) == 0, f"the codec still refused setpoints: {refusals}"
+    assert res["pose_limited_ticks"] > 0 or res["rate_limited_ticks"] > 0, (
+        "the case never reached the codec's range: it proves nothing"
+    )
     at.key(res, "gate_interventions")
 
 
@@ -326,8 +331,14 @@ def test_third_party_commands_the_rig_fault(tmp_path, service_tools):
         f"the rig followed the third party for {span:.1f} s; {dropped} of {len(host_after)} of "
         f"the host's later commands were dropped; exit {code}, phases {res and res['phases']}"
     )
-    assert code == 3, msg
-    assert "another host" in (res.get("session_error") or ""), msg
+    # The rig obeys the host that engaged it: the third party's commands are refused (and
+    # counted), the host keeps control and its run ends normally. (A rig that does not bind
+    # to its host is caught on the host side instead: its feedback then carries a seq this
+    # host did not send, and the session latches "another host commands the rig"; see
+    # tests/service/test_limit_chain.py and tests/platform/test_mockrig.py.)
+    assert not followed and dropped == 0, msg
+    assert code == 0, msg
+    assert rig.summary["rejected_by_reason"].get("foreign_host", 0) >= k - 1, rig.summary
 
 
 @pytest.mark.soak
@@ -450,7 +461,10 @@ def test_stuck_rig_following_error_faults(tmp_path, service_tools):
         frames = rig.stop()
     m = at.motion(frames, 0.01)
     dev = np.max(np.abs(m.lengths - HOME), axis=1)
-    t_dev = m.t[dev > 0.02 + 0.005]  # commanded 2.5 cm away from where the rig says it is
+    # Commanded beyond following_error_m (2 cm) plus the 50 ms lag model's share (the
+    # expected lengths trail the commanded ones by about v * 0.05 s, under 5 mm here) away
+    # from where the rig says it is.
+    t_dev = m.t[dev > 0.02 + 0.005]
     assert t_dev.size, "the motion never moved 2.5 cm from home: the case proves nothing"
     span = t_dev[-1] - t_dev[0]
     msg = (
@@ -713,7 +727,7 @@ def test_kill_9_keeps_the_telemetry(tmp_path, service_tools):
     assert run.tele.exists(), "no telemetry file after kill -9 (it is written only at the end)"
     head = run.tele.read_text()[:20_000]
     assert "cmd_l1" in head, f"no column header in the telemetry file: {head[:200]!r}"
-    c = read_columns_csv(run.tele)
+    c = read_telemetry(run.tele)
     # Rows reach the file at least every second (telemetry.flush_s = 1): what is missing is
     # at most the last 1 s, plus 0.5 s for the service's start before its first frame.
     assert c["t"].size and c["t"][-1] >= (t_kill - t_first) - 1.5, c["t"][-1]
