@@ -9,7 +9,8 @@ Run with ``make fuzz`` (installs atheris, runs for a bounded time), or directly:
 - 2: Moog 6DOF2000E responses, ``MoogCodec.decode`` (DOF mode);
 - 3: Moog responses in actuator-length mode (measured lengths through forward kinematics);
 - 4: motion input v2 (``SQM2``, HMAC-SHA256) with a key set;
-- 5: the JSON decoder alone, ``decode_json_motion`` (only ``ProtocolError`` may leave it).
+- 5: the JSON decoder alone, ``decode_json_motion`` (only ``ProtocolError`` may leave it);
+- 6: native rig feedback v2 (``SQF2``, HMAC-SHA256), ``NativeCodec.decode`` with a key.
 
 A crash is any exception escaping a decoder, or a decoded value that is not finite. The seed
 inputs (:data:`SEEDS`: valid frames and lines, JSON nested 1000 deep, ``"t": 1e303``, a
@@ -30,14 +31,15 @@ except ImportError:  # the hypothesis test imports this module without atheris
 
 
 def _imports():
-    global GEOM, MOTION, KEYED, NATIVE, MOOG_DOF, MOOG_LEN, decode_json_motion, ProtocolError
-    global np, encode_motion, encode_json_motion
+    global GEOM, MOTION, KEYED, NATIVE, NATIVE_V2, MOOG_DOF, MOOG_LEN, decode_json_motion
+    global ProtocolError, np, encode_motion, encode_json_motion, encode_feedback, Feedback
+    global RigState, Fault
     import numpy as np
 
     from seacue.errors import ProtocolError
     from seacue.platform import StewartGeometry
     from seacue.platform.moog import MoogCodec, MoogConfig
-    from seacue.platform.native import NativeCodec
+    from seacue.platform.native import Fault, Feedback, NativeCodec, RigState, encode_feedback
     from seacue.service.config import PlausibleSettings
     from seacue.service.motioninput import (
         MotionInputReceiver,
@@ -51,6 +53,7 @@ def _imports():
     MOTION = MotionInputReceiver(plausible=PlausibilityCheck(PlausibleSettings()))
     KEYED = MotionInputReceiver(key=KEY, plausible=PlausibilityCheck(PlausibleSettings()))
     NATIVE = NativeCodec(GEOM)
+    NATIVE_V2 = NativeCodec(GEOM, key=KEY)
     MOOG_DOF = MoogCodec(MoogConfig(), GEOM)
     MOOG_LEN = MoogCodec(MoogConfig(mode="length"), GEOM)
 
@@ -75,6 +78,10 @@ SEEDS = [
     b"\x04" + encode_motion(1, 1_000_000, (0, 0, -9.81), (0, 0, 0), (0, 0, 0), key=KEY),
     b"\x05" + b'{"f": [1e400, 0, 0]' + _LINE_TAIL,
     b"\x05" + b'{"f": [NaN, -Infinity, 0]' + _LINE_TAIL,
+    b"\x06"
+    + encode_feedback(
+        Feedback(1, 1, RigState.ENGAGED, Fault.NONE, 0, tuple(GEOM.home_lengths.tolist())), KEY
+    ),
 ]
 
 
@@ -87,7 +94,7 @@ def _finite(*arrays):
 def test_one_input(data: bytes) -> None:
     if not data:
         return
-    which, payload = data[0] % 6, data[1:]
+    which, payload = data[0] % 7, data[1:]
     if which in (0, 4):
         rx = MOTION if which == 0 else KEYED
         _NOW[0] += 0.01  # arrival times move on: the forget and clock rules run too
@@ -102,7 +109,7 @@ def test_one_input(data: bytes) -> None:
             return
         _finite(msg.f, msg.omega, msg.euler)
         return
-    codec = (NATIVE, MOOG_DOF, MOOG_LEN)[which - 1]
+    codec = (NATIVE, MOOG_DOF, MOOG_LEN, None, None, NATIVE_V2)[which - 1]
     for st in codec.decode(payload):
         _finite(st.lengths, st.pose)
 
