@@ -139,12 +139,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if not _preflight(cfg):
         return 2
 
-    def status(line: str) -> None:
-        sys.stderr.write(line + "\n")
-        sys.stderr.flush()
-
     with KeyReader(enabled=not args.no_keys) as keys:
-        runner = ServiceRunner(cfg, status=status, keys=keys.poll if keys.active else None)
+        runner = ServiceRunner(cfg, status=_status_line, keys=keys.poll if keys.active else None)
         try:
             res = runner.run()
         finally:
@@ -172,6 +168,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
         if res.get("error") or res.get("session_error"):
             print(f"  fault: {res.get('error') or res.get('session_error')}")
     return int(res["exit_code"])
+
+
+def _status_line(line: str) -> None:
+    """A status line on stderr (flushed: a person watches it)."""
+    sys.stderr.write(line + "\n")
+    sys.stderr.flush()
 
 
 def _preflight(cfg: Any) -> bool:
@@ -713,11 +715,7 @@ def _cmd_rig_jog(args: argparse.Namespace) -> int:
     if not _preflight(cfg):
         return 2
 
-    def status(line: str) -> None:
-        sys.stderr.write(line + "\n")
-        sys.stderr.flush()
-
-    res = run_jog(cfg, status=status, cycles=args.cycles, period_s=args.period_s, **kw)
+    res = run_jog(cfg, status=_status_line, cycles=args.cycles, period_s=args.period_s, **kw)
     if args.json:
         _print_json(res)
     else:
