@@ -77,7 +77,7 @@ class _Relay:
         self._thread.join(timeout=5)
 
 
-@pytest.mark.slow  # about 12 s of real time
+@pytest.mark.soak  # about 20 s of real time (make soak); the config check above runs in make test
 def test_diy_example_runs_against_the_mock_rig_over_serial(tmp_path):
     path = EXAMPLES / "diy-serial.toml"
     m1, s1 = os.openpty()

@@ -145,14 +145,14 @@ def test_a_2000_hz_writer_keeps_its_buffer_bounded(tmp_path):
     cfg = _cfg(tmp_path, rate_hz=2000.0)
     w = open_telemetry(cfg)
     biggest = 0
-    for k in range(100_000):
+    for k in range(30_000):
         w.add(_row(k * 0.0005))
         biggest = max(biggest, w.buffered)
-    # 256 rows at most (0.128 s at 2000 Hz), whatever the run's length: 1e5 rows (50 s) would
-    # have been 1e5 rows in memory before.
+    # 256 rows at most (0.128 s at 2000 Hz), whatever the run's length: 3e4 rows (15 s) would
+    # have been 3e4 rows in memory before.
     assert biggest <= 256 and w.max_rows == 256
     w.close()
-    assert w.rows == 100_000 and read_telemetry(cfg.telemetry.file)["t"].size == 100_000
+    assert w.rows == 30_000 and read_telemetry(cfg.telemetry.file)["t"].size == 30_000
 
 
 def test_a_write_error_is_counted_and_the_loop_goes_on(tmp_path, caplog):

@@ -123,6 +123,7 @@ def test_kill9_loses_at_most_flush_s_of_csv_rows(tmp_path, service_tools):
     assert not tele.read_text().rstrip("\n").endswith("rows")  # no end line: it was killed
 
 
+@pytest.mark.soak  # the same rule as the CSV case above, through the Arrow stream (11 s)
 def test_kill9_loses_at_most_flush_s_of_parquet_rows(tmp_path, service_tools):
     pytest.importorskip("pyarrow")  # in the dev extra: this runs in CI
     tele = tmp_path / "run.parquet"
