@@ -115,3 +115,17 @@ def test_following_monitor_forgets_a_short_excursion():
     assert mon.measured(HOME + 0.05, 0.6) is None
     assert mon.measured(HOME + 0.05, 0.9) is None
     assert "following error" in mon.measured(HOME + 0.05, 1.2)
+
+
+def test_native_wire_values_are_what_the_rig_unpacks():
+    from seacue.platform.codec import Setpoint
+    from seacue.platform.native import NativeCodec, decode_command
+
+    codec = NativeCodec(GEOM)
+    lengths = HOME + np.array([1e-9, 2e-8, 3e-7, 0.0, -1e-9, 0.01])
+    data = codec.motion(Setpoint(np.zeros(6), lengths))
+    wire, pose = codec.wire_values(data)
+    assert pose is None
+    np.testing.assert_array_equal(wire, decode_command(data).lengths)  # bit for bit
+    other = NativeCodec(GEOM).motion(Setpoint(np.zeros(6), HOME))
+    np.testing.assert_array_equal(codec.wire_values(other)[0], decode_command(other).lengths)

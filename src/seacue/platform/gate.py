@@ -127,16 +127,30 @@ class MotionGate:
     def check(self, lengths: ArrayLike, pose: ArrayLike | None = None) -> str | None:
         """Why the frame with ``lengths`` (and ``pose``) may not follow the last one sent:
         ``nonfinite``, ``out_of_stroke``, ``velocity``, ``acceleration`` or ``dof_rate``;
-        None if it may."""
+        None if it may.
+
+        Written with scalars: it runs on every frame, on six values, where numpy's per-call
+        overhead would cost several times the arithmetic."""
         a = np.asarray(lengths, dtype=np.float64)
-        if a.shape != (6,) or not np.all(np.isfinite(a)):
+        if a.shape != (6,):
             return "nonfinite"
-        if a.min() < self.lo or a.max() > self.hi:
+        new = a.tolist()
+        if not all(math.isfinite(x) for x in new):
+            return "nonfinite"
+        lo, hi = self.lo, self.hi
+        if not all(lo <= x <= hi for x in new):
             return "out_of_stroke"
-        v = (a - self.lengths) / self.dt
-        if float(np.max(np.abs(v))) > self._v_bound:
-            return "velocity"
-        if float(np.max(np.abs(v - self.velocity))) / self.dt > self._a_bound:
+        inv = 1.0 / self.dt
+        vb, ab = self._v_bound, self._a_bound * self.dt
+        cur, vel = self.lengths.tolist(), self.velocity.tolist()
+        accel = False
+        for x, c, w in zip(new, cur, vel, strict=True):
+            v = (x - c) * inv
+            if not -vb <= v <= vb:
+                return "velocity"
+            if not -ab <= v - w <= ab:
+                accel = True
+        if accel:
             return "acceleration"
         if self.dof_rate_max is not None and pose is not None and self.pose is not None:
             p = np.asarray(pose, dtype=np.float64)
@@ -214,20 +228,25 @@ class FollowingMonitor:
     def commanded(self, lengths: ArrayLike) -> None:
         """One commanded frame [m]."""
         if self.active:
-            self.expected += self._alpha * (np.asarray(lengths, dtype=np.float64) - self.expected)
+            a = self._alpha
+            cmd = np.asarray(lengths, dtype=np.float64).tolist()
+            self.expected = np.array(
+                [e + a * (c - e) for e, c in zip(self.expected.tolist(), cmd, strict=True)]
+            )
 
     def measured(self, lengths: ArrayLike, now: float) -> str | None:
         """A measurement at ``now`` [s]; a message once the error has stayed beyond the bound
-        for ``hold_s``, else None."""
+        for ``hold_s``, else None (scalar code: it runs on every status)."""
         if not self.active:
             return None
-        m = np.asarray(lengths, dtype=np.float64)
-        err = np.abs(m - self.expected)
-        worst = int(np.argmax(err))
-        e = float(err[worst])
-        if not math.isfinite(e):
-            e = math.inf
-        self.largest_m = max(self.largest_m, e if math.isfinite(e) else self.largest_m)
+        m = np.asarray(lengths, dtype=np.float64).tolist()
+        e, worst = 0.0, 0
+        for i, (x, y) in enumerate(zip(m, self.expected.tolist(), strict=True)):
+            d = abs(x - y)
+            if not d <= e:  # (a NaN measurement counts as an infinite error)
+                e, worst = (d if d == d else math.inf), i
+        if e > self.largest_m and math.isfinite(e):
+            self.largest_m = e
         if e <= self.bound_m:
             self._since = None
             return None

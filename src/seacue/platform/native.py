@@ -465,6 +465,8 @@ class NativeCodec:
         if self._pose is not None:
             self._pose.guess = None
 
+    _wire: tuple[bytes, tuple[float, ...]] | None = None
+
     def _cmd(self, kind: Kind, sp: Setpoint) -> bytes:
         if self.stroke is not None:
             lengths = float32_within(sp.lengths, self.stroke, what="native command lengths")
@@ -474,6 +476,7 @@ class NativeCodec:
         data = encode_command(Command(seq, self.clock_us(), kind, lengths), self.key)  # type: ignore[arg-type]
         self.seq = seq
         self._n_sent = min(self._n_sent + 1, 1 << 32)
+        self._wire = (data, lengths)
         return data
 
     def connect(self, sp: Setpoint) -> bytes:
@@ -514,7 +517,12 @@ class NativeCodec:
     resolution = 4.8e-7
 
     def wire_values(self, data: bytes) -> tuple[np.ndarray, None]:
-        """The lengths [m] the rig reads from the command ``data``, and no pose."""
+        """The lengths [m] the rig reads from the command ``data``, and no pose: for the
+        frame this codec just encoded, the float32 values it packed (exactly what the rig
+        unpacks); for any other, decoded from the bytes."""
+        last = self._wire
+        if last is not None and last[0] is data:
+            return np.array(last[1]), None
         return np.array(decode_command(data, self.key).lengths), None
 
     def _in_order(self, fb: Feedback) -> bool:

@@ -43,6 +43,16 @@ _W = ("omega_x", "omega_y", "omega_z")
 _E = ("roll", "pitch")
 
 
+def _floats(values: ArrayLike) -> list[float]:
+    """Three (or more) values as Python floats (an ndarray's tolist() is the fast way)."""
+    tolist = getattr(values, "tolist", None)
+    if tolist is not None:
+        out = tolist()
+        if isinstance(out, list):
+            return out
+    return [float(v) for v in values]  # type: ignore[union-attr]
+
+
 class PlausibilityCheck:
     """The checks of one :class:`~seacue.service.config.PlausibleSettings`.
 
@@ -66,7 +76,7 @@ class PlausibilityCheck:
         self.att_max = math.radians(float(settings.roll_pitch_max_deg))
         self.f_rate = float(settings.f_rate_max_mps3)
         self.w_rate = float(settings.omega_rate_max_rad_s2)
-        self._last: tuple[float, np.ndarray, np.ndarray] | None = None
+        self._last: tuple[float, list[float], list[float]] | None = None
 
     def reset(self) -> None:
         """Forget the reference sample (after a source was forgotten or restarted)."""
@@ -74,29 +84,43 @@ class PlausibilityCheck:
 
     def ranges(self, f: ArrayLike, omega: ArrayLike, euler: ArrayLike) -> str | None:
         """The range check alone: None or the reason message (see the class notes)."""
+        return self._ranges(_floats(f), _floats(omega), _floats(euler))
+
+    def _ranges(self, f: list[float], w: list[float], e: list[float]) -> str | None:
+        # Scalar code: it runs on every sample of the real-time path, on nine values.
+        fm, wm, am = self.f_max, self.w_max, self.att_max
+        if (
+            -fm <= f[0] <= fm
+            and -fm <= f[1] <= fm
+            and -fm <= f[2] <= fm
+            and -wm <= w[0] <= wm
+            and -wm <= w[1] <= wm
+            and -wm <= w[2] <= wm
+            and -am <= e[0] <= am
+            and -am <= e[1] <= am
+            and math.isfinite(e[2])
+        ):
+            return None  # (NaN fails every comparison: it takes the path below)
         s = self.settings
         for names, vals, lim, key, reason in (
-            (_F, f, self.f_max, "f_max_mps2", "f_range"),
-            (_W, omega, self.w_max, "omega_max_rad_s", "omega_range"),
+            (_F, f, fm, "f_max_mps2", "f_range"),
+            (_W, w, wm, "omega_max_rad_s", "omega_range"),
         ):
-            for name, v in zip(names, vals, strict=False):  # type: ignore[call-overload]
-                if not abs(float(v)) <= lim:  # also catches NaN
+            for name, v in zip(names, vals, strict=False):
+                if not abs(v) <= lim:
                     return (
                         f"{reason}: source.plausible.{key} = {getattr(s, key):g} exceeded: "
-                        f"{name} = {float(v):.6g}"
+                        f"{name} = {v:.6g}"
                     )
-        e = np.asarray(euler, dtype=np.float64)
         for name, v in zip(_E, e[0:2], strict=True):
-            if not abs(float(v)) <= self.att_max:
+            if not abs(v) <= am:
                 return (
                     f"attitude_range: source.plausible.roll_pitch_max_deg = "
                     f"{s.roll_pitch_max_deg:g} exceeded: {name} = {math.degrees(v):.6g} deg"
                 )
-        if not math.isfinite(float(e[2])):
-            return f"attitude_range: yaw = {float(e[2])} is not finite"
-        return None
+        return f"attitude_range: yaw = {e[2]} is not finite"
 
-    def _rates(self, t: float, f: np.ndarray, w: np.ndarray) -> str | None:
+    def _rates(self, t: float, f: list[float], w: list[float]) -> str | None:
         if self._last is None:
             return None
         t0, f0, w0 = self._last
@@ -106,9 +130,9 @@ class PlausibilityCheck:
             (_F, f, f0, self.f_rate, "f_rate_max_mps3", "f_rate"),
             (_W, w, w0, self.w_rate, "omega_rate_max_rad_s2", "omega_rate"),
         ):
-            d = np.abs(a - b)
-            i = int(np.argmax(d))
-            if d[i] > lim * dt:
+            d = [abs(x - y) for x, y in zip(a, b, strict=True)]
+            i = max(range(3), key=d.__getitem__)
+            if not d[i] <= lim * dt:
                 return (
                     f"{reason}: source.plausible.{key} = {getattr(s, key):g} exceeded: "
                     f"{names[i]} changed by {d[i]:.6g} in {t - t0:.6g} s"
@@ -124,14 +148,13 @@ class PlausibilityCheck:
             None if plausible (the sample is then the reference for the next rates), else
             the reason message; a rejected sample leaves the reference unchanged.
         """
-        why = self.ranges(f, omega, euler)
+        fl, wl = _floats(f), _floats(omega)
+        why = self._ranges(fl, wl, _floats(euler))
         if why is not None:
             return why
-        fa = np.asarray(f, dtype=np.float64)
-        wa = np.asarray(omega, dtype=np.float64)
-        why = self._rates(float(t), fa, wa)
+        why = self._rates(float(t), fl, wl)
         if why is None:
-            self._last = (float(t), fa.copy(), wa.copy())
+            self._last = (float(t), fl, wl)
         return why
 
     def check_series(
