@@ -295,16 +295,16 @@ def flood_run(rate_hz: float, seconds: float, datagrams_hz: float) -> dict[str, 
         accepted: list[int] = []
         src = runner.source
         receiver = getattr(src, "receiver", None)
-        if receiver is not None:  # count the legitimate samples the receiver accepted
-            accept = receiver.accept
+        if receiver is not None:  # count the legitimate samples the receiver admitted
+            admit = receiver.admit  # (the source decodes, then admits: the last check)
 
-            def _accept(data: bytes, *a: object, **kw: object) -> object:
-                msg = accept(data, *a, **kw)
-                if msg is not None and getattr(msg, "t_us", None) is not None:
-                    accepted.append(int(msg.t_us))
-                return msg
+            def _admit(msg: object, *a: object, **kw: object) -> object:
+                out = admit(msg, *a, **kw)
+                if out is not None and getattr(out, "t_us", None) is not None:
+                    accepted.append(int(out.t_us))
+                return out
 
-            receiver.accept = _accept  # type: ignore[method-assign]
+            receiver.admit = _admit  # type: ignore[method-assign]
         legit = _Legit(src_port)
         windows: list[dict[str, object]] = []
 

@@ -162,7 +162,13 @@ def test_a_write_error_is_counted_and_the_loop_goes_on(tmp_path, caplog):
         raise OSError(28, "No space left on device")
 
     w.add(_row(0.0))
-    w._sink.write = full_disk
+    sink = w._sink
+
+    def failing_take():  # the rows are handed over, then the write fails
+        sink.discard()
+        return full_disk
+
+    sink.take = failing_take
     for k in range(1, 50):
         w.add(_row(k * 0.01))  # never raises
     w.close()
@@ -388,3 +394,35 @@ def test_a_value_of_the_wrong_kind_is_recorded_as_nan_never_raised(tmp_path, cap
     assert np.isnan(c["pose_x"][0]) and c["pose_x"][1] == 0.1
     assert c["cmd_l1"][0] == 1.0 and c["input_rejected"].tolist() == [-1, 2]
     assert "recorded as nan" in caplog.text
+
+
+def test_background_writer_keeps_every_row_and_reports_a_failed_write(tmp_path):
+    # The service's writer writes on its own thread: every row still reaches the file in
+    # order, and a write that fails there is counted like one in the caller.
+    path = tmp_path / "bg.csv"
+    w = TelemetryWriter(path, "csv", header_lines(), flush_s=0.05, background=True)
+    for k in range(2000):
+        w.add(_row(k * 0.001))
+    w.close()
+    c = read_telemetry(path)
+    assert w.rows == 2000 and c["t"].size == 2000
+    np.testing.assert_array_equal(c["t"], np.arange(2000) * 0.001)  # (written with %r)
+    bad = TelemetryWriter(tmp_path / "bg2.csv", "csv", header_lines(), flush_s=0.05,
+                          background=True)  # fmt: skip
+    bad.add(_row(0.0))
+    bad.flush()
+    sink = bad._sink
+
+    def failing_take():
+        sink.discard()
+
+        def full_disk():
+            raise OSError(28, "No space left on device")
+
+        return full_disk
+
+    sink.take = failing_take
+    for k in range(1, 100):
+        bad.add(_row(k * 0.01))
+    bad.close()
+    assert bad.rows + bad.overflow == 100 and bad.overflow > 0 and "No space" in bad.error

@@ -45,7 +45,9 @@ from __future__ import annotations
 import logging
 import math
 import os
-from collections.abc import Sequence
+import queue
+import threading
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -136,6 +138,7 @@ class _Sink(Protocol):
 
     def add(self, row: tuple[Any, ...]) -> None: ...
     def write(self) -> None: ...
+    def take(self) -> Callable[[], None]: ...
     def discard(self) -> None: ...
     def close(self, rows: int) -> None: ...
 
@@ -179,10 +182,19 @@ class _CsvSink:
         self.held += 1
 
     def write(self) -> None:
+        self.take()()
+
+    def take(self) -> Callable[[], None]:
+        """The buffered rows as one write to run (here or on the writer thread)."""
         text = "".join(self._lines)
         self.discard()
-        self.fh.write(text)
-        self.fh.flush()
+        fh = self.fh
+
+        def write() -> None:
+            fh.write(text)
+            fh.flush()
+
+        return write
 
     def discard(self) -> None:
         self._lines = []
@@ -256,39 +268,42 @@ class _ArrowSink:
         self.writer = pa.ipc.new_stream(self.fh, self.schema)
         self.fh.flush()
         self._pending: list[tuple[Any, ...]] = []
-        self._batches: list[Any] = []
         self.held = 0
 
     def add(self, row: tuple[Any, ...]) -> None:
         self._pending.append(row)
         self.held += 1
 
-    def _convert(self) -> None:
-        """The pending rows as one record batch (at the write: the cost is mostly per column,
-        about 10 us each here, so converting fewer rows at a time would cost more)."""
+    def _batch(self, rows: list[tuple[Any, ...]]) -> Any:
+        """``rows`` as one record batch (at the write: the cost is mostly per column, about
+        10 us each here, so converting fewer rows at a time would cost more)."""
         pa = self.pa
-        rows, self._pending = self._pending, []
-        if not rows:
-            return
         try:
             cols = list(zip(*rows, strict=True))
             arrays = [pa.array(c, type=t) for c, t in zip(cols, self._types, strict=True)]
         except (TypeError, ValueError, pa.ArrowException):  # a value of the wrong type
             cols = list(zip(*[_coerce(r) for r in rows], strict=True))
             arrays = [pa.array(c, type=t) for c, t in zip(cols, self._types, strict=True)]
-        self._batches.append(pa.RecordBatch.from_arrays(arrays, schema=self.schema))
+        return pa.RecordBatch.from_arrays(arrays, schema=self.schema)
 
     def write(self) -> None:
-        self._convert()
-        table = self.pa.Table.from_batches(self._batches, schema=self.schema).combine_chunks()
+        self.take()()
+
+    def take(self) -> Callable[[], None]:
+        """The buffered rows as one write to run (here or on the writer thread): the
+        conversion to Arrow is part of it, so the tick only hands the rows over."""
+        rows = self._pending
         self.discard()
-        for batch in table.to_batches():  # one message per write
-            self.writer.write_batch(batch)
-        self.fh.flush()
+
+        def write() -> None:
+            if rows:
+                self.writer.write_batch(self._batch(rows))  # one message per write
+                self.fh.flush()
+
+        return write
 
     def discard(self) -> None:
         self._pending = []
-        self._batches = []
         self.held = 0
 
     def close(self, rows: int) -> None:
@@ -346,6 +361,10 @@ class TelemetryWriter:
         Rows are written and flushed at least every ``flush_s`` [s] of tick time.
     max_rows : int
         Rows buffered at most; a full buffer is written at once.
+    background : bool
+        Write on a thread of its own (the service's tick then only hands the rows over: a
+        write that waits for the disk cannot make it miss its deadline); False writes in the
+        caller, as tests that read the file after each write need.
 
     Raises
     ------
@@ -361,6 +380,7 @@ class TelemetryWriter:
         header: Sequence[str] = (),
         flush_s: float = 1.0,
         max_rows: int = 256,
+        background: bool = False,
     ) -> None:
         self.path = Path(path)
         self.format = fmt
@@ -381,6 +401,31 @@ class TelemetryWriter:
         self.error: str | None = None
         self.closed = False
         self._coerced = False
+        self._queue: queue.SimpleQueue[tuple[Callable[[], None], int] | None] | None = None
+        self._thread: threading.Thread | None = None
+        if background:
+            self._queue = queue.SimpleQueue()
+            self._thread = threading.Thread(
+                target=self._write_loop, name="seacue-telemetry", daemon=True
+            )
+            self._thread.start()
+
+    def _write_loop(self) -> None:
+        q = self._queue
+        assert q is not None
+        while True:
+            item = q.get()
+            if item is None:
+                return
+            write, n = item
+            if self.error is not None:
+                self.overflow += n
+                continue
+            try:
+                write()
+                self.rows += n
+            except Exception as exc:  # a full disk must not stop the loop: count what is lost
+                self._fail(exc, n, discard=False)  # (the tick owns the buffer)
 
     @property
     def buffered(self) -> int:
@@ -404,10 +449,11 @@ class TelemetryWriter:
             self.flush()
             self._next_flush = row[0] + self.flush_s
 
-    def _fail(self, exc: Exception, lost: int) -> None:
+    def _fail(self, exc: Exception, lost: int, discard: bool = True) -> None:
         self.error = f"{type(exc).__name__}: {exc}"
         self.overflow += lost
-        self._sink.discard()
+        if discard:
+            self._sink.discard()
         log.error(
             "telemetry %s: writing failed (%s); later rows are counted, not written",
             self.path,
@@ -487,12 +533,25 @@ class TelemetryWriter:
         self.add(row)
 
     def flush(self) -> None:
-        """Write the buffered rows and flush the file."""
+        """Write the buffered rows and flush the file (with ``background``: hand them to the
+        writer thread)."""
         n = self._sink.held
-        if n == 0 or self.error is not None or self.closed:
+        if n == 0 or self.closed:
+            return
+        if self.error is not None:  # (a write on the thread failed: count, do not write)
+            self.overflow += n
+            self._sink.discard()
             return
         try:
-            self._sink.write()
+            write = self._sink.take()
+        except Exception as exc:
+            self._fail(exc, n)
+            return
+        if self._queue is not None:
+            self._queue.put((write, n))
+            return
+        try:
+            write()
             self.rows += n
         except Exception as exc:  # a full disk must not stop the loop: count what is lost
             self._fail(exc, n)
@@ -502,6 +561,9 @@ class TelemetryWriter:
         if self.closed:
             return
         self.flush()
+        if self._queue is not None and self._thread is not None:
+            self._queue.put(None)  # after every write handed over
+            self._thread.join()
         self.closed = True
         try:
             self._sink.close(self.rows)
@@ -521,7 +583,7 @@ def open_telemetry(cfg: Any) -> TelemetryWriter | None:
     # A buffer of one flush period, at most 256 rows (0.128 s at 2000 Hz): each write stays
     # short inside the tick that makes it.
     max_rows = max(1, min(256, math.ceil(te.flush_s * rate) + 1))
-    return TelemetryWriter(te.file, te.format, header, te.flush_s, max_rows)
+    return TelemetryWriter(te.file, te.format, header, te.flush_s, max_rows, background=True)
 
 
 def check_telemetry(settings: Any) -> None:
