@@ -155,7 +155,13 @@ def test_rate_channel_bound_matches_the_closed_form():
     assert bounds[:3] == list(p.position_limit) and "rate_limit" in why[5]
 
 
-def test_moog_envelope_narrowed_names_the_refused_poses():
+def _cut(found):
+    """The envelope and value-range findings: warnings (the limits clip to them; nothing is
+    refused at run time)."""
+    return [f for f in found if f.level == "warning" and "the cue is cut there" in f.message]
+
+
+def test_moog_envelope_narrowed_names_the_clipped_poses():
     cfg = parse_config(
         {
             "link": {"protocol": "moog"},
@@ -164,13 +170,14 @@ def test_moog_envelope_narrowed_names_the_refused_poses():
         }
     )
     found = cross_checks(cfg)
-    names = {f.message.split(" of ")[0] for f in _errors(found)}
+    names = {f.message.split(" of ")[0] for f in _cut(found)}
+    assert _errors(found) == []
     # +-0.15 rad (8.6 deg) and +-0.15 m: every rotation, and surge and sway (0.2 m washout
-    # limit of the ship preset) are refused; heave (0.08 m limit) stays inside.
+    # limit of the ship preset) are clipped; heave (0.08 m limit) stays inside.
     assert names == {"a surge", "a sway", "a roll", "a pitch", "a yaw"}
     roll = next(f for f in found if f.message.startswith("a roll"))
     assert "moog.envelope_lo" in roll.keys and "moog.envelope_hi" in roll.keys
-    assert "roll +8.6 deg about neutral" in roll.message and "refuse" in roll.message
+    assert "roll +8.6 deg about neutral" in roll.message and "clip" in roll.message
 
 
 def test_attitude_limit_15_with_the_default_envelope():
@@ -178,7 +185,7 @@ def test_attitude_limit_15_with_the_default_envelope():
 
     def pitch(limit):
         cfg = parse_config({**base, "washout": {"classical": {"attitude_limit_deg": limit}}})
-        return [f for f in _errors(cross_checks(cfg)) if f.message.startswith("a pitch")]
+        return [f for f in _cut(cross_checks(cfg)) if f.message.startswith("a pitch")]
 
     # The ship preset: 12 deg attitude + 10 deg tilt = 22.0 deg, inside the 22.0 deg envelope
     # (0.3840 rad = 22.002 deg) on the positive side. With 15 deg: up to 25 deg, which the
@@ -198,7 +205,7 @@ def test_attitude_limit_15_with_the_default_envelope():
 def test_template_value_range_narrower_than_the_stroke():
     base = {"link": {"protocol": "template"}}
     cfg = parse_config({**base, "template": {"value_range": [0.8, 1.2]}})
-    found = _errors(cross_checks(cfg))
+    found = _cut(cross_checks(cfg))
     assert found and all("template.value_range" in f.keys for f in found)
     roll = next(f for f in found if f.message.startswith("a roll"))
     assert "template.value_range [0.8, 1.2] m" in roll.message and "1.2550 m" in roll.message

@@ -8,7 +8,7 @@ checks here look at what the run will open and at how the tables fit together:
   port; a serial device) and the rig codec, built as the run builds it. ``seacue run`` runs
   these first and refuses to start on an error, so the two agree.
 - :func:`cross_checks`: codec envelopes and value ranges against the workspace and the
-  washout's output limits (naming a pose the codec would refuse mid-run), the park timeout
+  washout's output limits (naming a pose the codec's range cuts), the park timeout
   against the park ramp of a rig without feedback, the frame rate a Moog MBC expects.
 - :func:`rig_checks`: the service's ``[rig]`` limits and protocol tables against the rig's
   own configuration (a ``seacue mock-rig`` config), and for the Moog protocol against the
@@ -405,10 +405,10 @@ def _moog_envelope(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Findin
         found.append((name, v, what, key, f"{bad[0]} {unit_end} about neutral"))
     return _merge(
         found,
-        "error",
+        "warning",
         "the Moog envelope",
-        "the codec would refuse such setpoints mid-run; widen the envelope if the MBC allows "
-        "it, or narrow the washout limits",
+        "the limits clip such poses to the envelope (the cue is cut there; nothing is refused "
+        "or held); widen the envelope if the MBC allows it, or narrow the washout limits",
     )
 
 
@@ -443,9 +443,10 @@ def _template_range(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Findi
             )
     out = _merge(
         found,
-        "error",
+        "warning",
         f"template.value_range [{vlo:g}, {vhi:g}] m",
-        "the codec would refuse such setpoints mid-run",
+        "the limits keep every length inside the range, so such poses are scaled back toward "
+        "neutral (the cue is cut there; nothing is refused or held)",
     )
     if not out:
         out.append(
@@ -453,7 +454,7 @@ def _template_range(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Findi
                 ("template.value_range", "rig.stroke", "limits.stroke_margin_m"),
                 f"template.value_range [{vlo:g}, {vhi:g}] m is narrower than the usable stroke "
                 f"[{ulo:g}, {uhi:g}] m: no single-DOF pose the washout makes needs more, but "
-                "a combined one may be refused",
+                "a combined one is scaled back toward neutral",
             )
         )
     return out

@@ -11,16 +11,24 @@ Each tick, on a fixed-rate monotonic schedule
    source goes stale or the operator pauses, and over ``engage.park_fade_s`` when stopping;
 3. run the washout on the sample (held while fading) and scale its pose by ``g``; when a fade
    reaches neutral the washout is reset, so a resumed cue starts from rest;
-4. apply the limits: the workspace limiter (an unreachable pose is scaled back toward neutral),
-   inverse kinematics, the actuator rate limiter (velocity and acceleration), and a last gate
-   that holds the last safe setpoint if anything is non-finite or outside the stroke less the
-   margin (counted);
+4. apply the limits: the codec's pose envelope (Moog DOF mode), the workspace limiter (an
+   unreachable pose is scaled back toward neutral; the band is the stroke less the margin,
+   narrowed to the codec's value range), inverse kinematics, the actuator rate limiter
+   (velocity and acceleration), and a check that holds the last safe setpoint if anything is
+   non-finite or outside the band (counted);
 5. hand the setpoint to the :class:`~seacue.platform.codec.RigSession`, which runs the rig's
-   life cycle (connect, engage, run, park) and its fault latch and feedback watchdog, and send
-   what it returns (from an I/O thread by default,
-   :class:`~seacue.service.iothread.ThreadedSender`, so that the tick does not wait in the
-   kernel's ``sendto``);
-6. record telemetry and, every ``status_interval_s``, report a status line.
+   life cycle (connect, engage, run, park), its fault latch and watchdogs (feedback, foreign
+   seq, following error, repeated rig faults) and the last gate
+   (:class:`~seacue.platform.gate.MotionGate`: every frame as the rig reads it against the
+   frame sent before it); when the codec refuses a setpoint or the gate changes a frame, the
+   limiter chain restarts from what was sent; send what it returns (from an I/O thread by
+   default, :class:`~seacue.service.iothread.ThreadedSender`, so that the tick does not wait
+   in the kernel's ``sendto``);
+6. record telemetry (written on its own thread) and, every ``status_interval_s``, report a
+   status line.
+
+An exception anywhere in a tick fades to neutral from the last safe setpoint and parks
+(:meth:`ServiceRunner.run`); docs/safety.md is the whole safety model.
 
 Steps 3 and 4 run compiled where a C compiler is available: the washout step
 (:mod:`seacue.cueing.washfast`) and inverse kinematics with the rate limiter
