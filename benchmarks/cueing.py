@@ -36,11 +36,11 @@ import time
 import numpy as np
 
 from seacue.cueing.classical import ClassicalWashout
-from seacue.cueing.evaluate import evaluate_washout
 from seacue.cueing.presets import CLASSICAL_PRESETS
 from seacue.platform import StewartGeometry
 from seacue.ship import CARGO_160, LinearSeakeeping, WaveComponents
-from seacue.ship.seastates import SEA_STATES
+from seacue.ship.waves.seastates import SEA_STATES
+from seacue.tools.evaluate import evaluate_washout
 from seacue.vestibular import perceived_signals
 
 #: Wave directions (toward, deg) for the ship heading north: from the starboard bow quarter,

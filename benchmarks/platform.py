@@ -10,7 +10,7 @@ Run: python benchmarks/platform.py [--poses N] [--repeats R]
   (goal: >= 1, no slower).
 - Forward kinematics: one Newton solve per sample along a 100 Hz trajectory, warm-started from
   the previous sample's pose (goal: median under 50 us), and cold from neutral; the default
-  path runs the Newton steps compiled to C (``seacue.platform.fkfast``), the pure-Python
+  path runs the Newton steps compiled to C (``seacue.platform.forward``), the pure-Python
   Newton iteration is timed beside it in the same run.
 - The pose limiter on an unreachable pose, the actuator rate limiter step, and one encode of
   each codec.
@@ -35,6 +35,10 @@ import time
 import numpy as np
 
 from seacue.frames import rot_x, rot_y, rot_z
+from seacue.link.codec import Setpoint
+from seacue.link.moog import MoogCodec
+from seacue.link.native import NativeCodec
+from seacue.link.template import TemplateCodec, TemplateConfig
 from seacue.platform import (
     ActuatorRateLimiter,
     StewartGeometry,
@@ -42,10 +46,6 @@ from seacue.platform import (
     forward_kinematics,
     inverse_kinematics,
 )
-from seacue.platform.codec import Setpoint
-from seacue.platform.moog import MoogCodec
-from seacue.platform.native import NativeCodec
-from seacue.platform.template import TemplateCodec, TemplateConfig
 
 
 def reference_ik(geometry: StewartGeometry, poses: np.ndarray) -> np.ndarray:

@@ -59,10 +59,10 @@ import numpy as np
 
 from seacue.cueing import ClassicalWashout
 from seacue.cueing.washfast import compiled_washout
+from seacue.link.codec import Phase
+from seacue.link.native import Fault, Feedback, RigState, encode_feedback
 from seacue.platform import StewartGeometry
-from seacue.platform.codec import Phase
-from seacue.platform.mockproc import MockRigProcess
-from seacue.platform.native import Fault, Feedback, RigState, encode_feedback
+from seacue.rigsim.process import MockRigProcess
 from seacue.service.config import ServiceConfig
 from seacue.service.motioninput import encode_motion
 from seacue.service.runner import ServiceRunner

@@ -48,10 +48,10 @@ from pathlib import Path
 
 import numpy as np
 
+from seacue.ship.compiled import CompiledShip, reference_run
 from seacue.ship.dynamics import ModelConfig
 from seacue.ship.maneuvers import Maneuvers, _extrema, _interp_at
 from seacue.ship.presets import KVLCC2_MODEL
-from seacue.ship.runner import CompiledShip, reference_run
 from seacue.ship.simulation import Scenario, ShipSimulation
 
 SHIP = KVLCC2_MODEL

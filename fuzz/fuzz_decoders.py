@@ -16,7 +16,7 @@ A crash is any exception escaping a decoder, or a decoded value that is not fini
 inputs (:data:`SEEDS`: valid frames and lines, JSON nested 1000 deep, ``"t": 1e303``, a
 310-digit integer) are written to a corpus folder when none is given, so the search starts
 from the inputs that once killed the service. Without atheris installed the module still
-imports: ``tests/platform/test_fuzz_decoders.py`` runs :func:`test_one_input` under
+imports: ``tests/link/test_fuzz_decoders.py`` runs :func:`test_one_input` under
 hypothesis.
 """
 
@@ -37,9 +37,9 @@ def _imports():
     import numpy as np
 
     from seacue.errors import ProtocolError
+    from seacue.link.moog import MoogCodec, MoogConfig
+    from seacue.link.native import Fault, Feedback, NativeCodec, RigState, encode_feedback
     from seacue.platform import StewartGeometry
-    from seacue.platform.moog import MoogCodec, MoogConfig
-    from seacue.platform.native import Fault, Feedback, NativeCodec, RigState, encode_feedback
     from seacue.service.config import PlausibleSettings
     from seacue.service.motioninput import (
         MotionInputReceiver,

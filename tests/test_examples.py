@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from seacue.cli import main
-from seacue.platform.mockproc import MockRigProcess
+from seacue.rigsim.process import MockRigProcess
 from seacue.service.config import load_config
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"

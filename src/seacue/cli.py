@@ -239,9 +239,9 @@ def _cmd_config_example(args: argparse.Namespace) -> int:
 
 def _cmd_config_check(args: argparse.Namespace) -> int:
     from seacue.errors import ConfigError
-    from seacue.platform.rigconfig import load_rig_config
     from seacue.service.checks import check_config
     from seacue.service.config import load_config
+    from seacue.service.rigfile import load_rig_config
 
     try:
         cfg = load_config(args.file)
@@ -392,12 +392,12 @@ def _check_writable(path: str, option: str) -> None:
 
 
 def _cmd_mock_rig(args: argparse.Namespace) -> int:
-    from seacue.platform.mockrig import MockRigParams
-    from seacue.platform.mockserve import serve
-    from seacue.platform.moog import MoogConfig
-    from seacue.platform.rigconfig import load_rig_config
-    from seacue.platform.template import TemplateConfig
-    from seacue.platform.transport import parse_url
+    from seacue.link.moog import MoogConfig
+    from seacue.link.template import TemplateConfig
+    from seacue.link.transport import parse_url
+    from seacue.rigsim.native import MockRigParams
+    from seacue.rigsim.server import serve
+    from seacue.service.rigfile import load_rig_config
     from seacue.wire import load_key
 
     key = load_key(args.key_file, "--key-file") if args.key_file else None
@@ -513,8 +513,8 @@ def _group(sub: argparse._SubParsersAction, name: str, **kw: Any) -> argparse._S
 
 
 def _cmd_ocean_plot(args: argparse.Namespace) -> int:
-    from seacue.ship.ocean import OceanSurface
-    from seacue.ship.oceanplot import plot_ocean
+    from seacue.ship.waves.ocean import OceanSurface
+    from seacue.tools.oceanplots import plot_ocean
 
     ocean = OceanSurface.from_sea_state(
         args.hs,
@@ -581,7 +581,7 @@ def _add_washout(sub: argparse._SubParsersAction) -> None:
 
 def _washout_table(args: argparse.Namespace) -> tuple[dict[str, Any], str, str]:
     """The ``[washout]`` table, where it came from (for errors) and its name (for titles)."""
-    from seacue.configtools import load_toml
+    from seacue.config import load_toml
     from seacue.cueing.presets import CLASSICAL_PRESETS
     from seacue.errors import ConfigError
 
@@ -601,8 +601,8 @@ def _washout_table(args: argparse.Namespace) -> tuple[dict[str, Any], str, str]:
 
 
 def _cmd_washout_plot(args: argparse.Namespace) -> int:
-    from seacue.cueing.plots import plot_washout
     from seacue.cueing.presets import washout_from_table
+    from seacue.tools.cueplots import plot_washout
 
     if not (1.0 <= args.rate <= 2000.0):
         raise SeacueError(f"--rate must be in [1, 2000] Hz, got {args.rate}")
@@ -732,7 +732,7 @@ def _cmd_rig_jog(args: argparse.Namespace) -> int:
 
 
 def _cmd_rig_info(args: argparse.Namespace) -> int:
-    from seacue.platform.rigconfig import load_rig_config, rig_info
+    from seacue.service.rigfile import load_rig_config, rig_info
 
     res = rig_info(load_rig_config(args.config).geometry)
     if args.json:
@@ -823,7 +823,7 @@ def _add_ship(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_ship_turning(args: argparse.Namespace) -> int:
-    from seacue.ship.report import turning_report
+    from seacue.tools.shipreport import turning_report
 
     res = turning_report(args.ship, args.rudder_deg, args.dt, args.dof)
     res.setdefault("dof", args.dof)
@@ -842,7 +842,7 @@ def _cmd_ship_turning(args: argparse.Namespace) -> int:
 
 
 def _cmd_ship_zigzag(args: argparse.Namespace) -> int:
-    from seacue.ship.report import zigzag_report
+    from seacue.tools.shipreport import zigzag_report
 
     res = zigzag_report(args.ship, args.angle_deg, args.rudder_deg, args.dt, args.dof)
     res.setdefault("dof", args.dof)
@@ -860,7 +860,7 @@ def _cmd_ship_zigzag(args: argparse.Namespace) -> int:
 
 
 def _cmd_ship_simulate(args: argparse.Namespace) -> int:
-    from seacue.ship.report import parse_sea, simulate_report
+    from seacue.tools.shipreport import parse_sea, simulate_report
 
     scenario = None
     if args.scenario:
@@ -869,7 +869,7 @@ def _cmd_ship_simulate(args: argparse.Namespace) -> int:
         from seacue.ship.simulation import Scenario, scenario_preset
 
         if Path(args.scenario).suffix == ".toml":
-            from seacue.configtools import check_keys, load_toml
+            from seacue.config import check_keys, load_toml
 
             doc = load_toml(args.scenario)
             check_keys(doc, ("scenario",), str(args.scenario))
@@ -906,7 +906,7 @@ def _add_imu(sub: argparse._SubParsersAction) -> None:
         sub,
         "imu",
         help="IMU logs: what a log file holds",
-        description="IMU-log tools (seacue.tools.imulog): Witmotion binary and text logs, "
+        description="IMU-log tools (seacue.imu.readers): Witmotion binary and text logs, "
         "phyphox, Xsens, PX4 ULog, the vessel captures (canboat-csv) and seacue CSVs.",
     )
     q = isub.add_parser(
@@ -927,7 +927,7 @@ def _add_imu(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_imu_info(args: argparse.Namespace) -> int:
-    from seacue.tools.imulog import imu_info, read_imu_log
+    from seacue.imu.readers import imu_info, read_imu_log
 
     options: dict[str, Any] = {}
     if args.device is not None:

@@ -23,7 +23,9 @@ TR8350.2, 3rd ed. (the WGS-84 ellipsoid constants).
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
+
+from seacue.arrays import FloatArray
 
 __all__ = [
     "WGS84_A",
@@ -56,8 +58,6 @@ WGS84_A = 6378137.0
 #: WGS-84 flattening [-].
 WGS84_F = 1.0 / 298.257223563
 _WGS84_E2 = WGS84_F * (2.0 - WGS84_F)
-
-FloatArray = NDArray[np.float64]
 
 
 def _last_axis(x: ArrayLike, k: int, name: str) -> FloatArray:

@@ -21,8 +21,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from seacue.arrays import FloatArray
 from seacue.errors import MotionDataError
 from seacue.frames import G, body_rates_from_euler_rates, euler_to_matrix
 
@@ -35,7 +36,6 @@ __all__ = [
     "write_columns_csv",
 ]
 
-FloatArray = NDArray[np.float64]
 
 POSE_COLUMNS = ("x", "y", "z", "roll", "pitch", "yaw")
 MOTION_COLUMNS = (

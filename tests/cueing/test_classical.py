@@ -14,10 +14,10 @@ from seacue.cueing import (
     ClassicalParams,
     ClassicalWashout,
 )
-from seacue.cueing.plots import channel_response_at
 from seacue.cueing.presets import CLASSICAL_PRESETS, classical_params_from_table
 from seacue.errors import ConfigError, SeacueError
 from seacue.frames import G, body_rates_from_euler_rates
+from seacue.tools.cueplots import channel_response_at
 
 DT = 0.01
 REST = np.array([0.0, 0.0, -G])

@@ -152,7 +152,7 @@ def test_fk_iterations_and_guess_validation():
 def test_compiled_newton_steps_agree_with_the_python_iteration():
     # Both solve the same equations to 1e-12 m in the lengths; on a well-conditioned rig the
     # poses then agree to ~1e-12 (the condition number near neutral is about 10).
-    from seacue.platform.fkfast import compiled_fk
+    from seacue.platform.forward import compiled_fk
 
     g = _asymmetric()
     if compiled_fk(g) is None:

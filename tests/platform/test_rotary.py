@@ -9,8 +9,8 @@ from scipy.optimize import brentq
 from scipy.spatial.transform import Rotation
 
 from seacue.errors import KinematicsError
+from seacue.link.template import TemplateCodec, TemplateConfig
 from seacue.platform.rotary import RotaryGeometry, servo_angles
-from seacue.platform.template import TemplateCodec, TemplateConfig
 
 
 def _asymmetric():

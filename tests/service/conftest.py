@@ -29,7 +29,7 @@ class InProcessRig:
 
     def __init__(self, clock=None, ramp_speed=1.0):
         from seacue.platform import StewartGeometry
-        from seacue.platform.mockrig import MockRig, MockRigParams
+        from seacue.rigsim.native import MockRig, MockRigParams
 
         self.clock = clock
         self.now = 0.0 if clock is None else clock()
@@ -40,7 +40,7 @@ class InProcessRig:
         self.commands = []
 
     def send(self, data):
-        from seacue.platform.native import decode_command, encode_feedback
+        from seacue.link.native import decode_command, encode_feedback
 
         now = self.now if self.clock is None else self.clock()
         self.commands.append(decode_command(data))

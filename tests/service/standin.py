@@ -1,8 +1,8 @@
 """A recording stand-in rig for the attack tests: a real process on loopback.
 
-It runs one of seacue's mock rigs (native protocol v1 :class:`~seacue.platform.mockrig.MockRig`,
-Moog 6DOF2000E :class:`~seacue.platform.mockmoog.MoogMockRig`, template
-:class:`~seacue.platform.mocktemplate.TemplateMockRig`) on a UDP socket the way ``seacue
+It runs one of seacue's mock rigs (native protocol v1 :class:`~seacue.rigsim.native.MockRig`,
+Moog 6DOF2000E :class:`~seacue.rigsim.moog.MoogMockRig`, template
+:class:`~seacue.rigsim.template.TemplateMockRig`) on a UDP socket the way ``seacue
 mock-rig`` does (a reply to every datagram, and at least every ``feedback_period_s`` to the last
 sender of an applied command), and records every datagram it receives as one JSON line, flushed
 per frame:
@@ -49,14 +49,14 @@ from pathlib import Path
 import numpy as np
 
 from seacue.errors import KinematicsError, ProtocolError
-from seacue.platform.codec import reason_of
+from seacue.link.codec import reason_of
+from seacue.link.moog import MCW, CommandMode, MoogConfig, decode_frame
+from seacue.link.native import Kind, RigState, decode_command
+from seacue.link.template import TemplateCodec, TemplateConfig, TemplateDecoder
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import inverse_kinematics
-from seacue.platform.mockrig import MockRig, MockRigParams
-from seacue.platform.mockserve import make_mock_rig
-from seacue.platform.moog import MCW, CommandMode, MoogConfig, decode_frame
-from seacue.platform.native import Kind, RigState, decode_command
-from seacue.platform.template import TemplateCodec, TemplateConfig, TemplateDecoder
+from seacue.rigsim.native import MockRig, MockRigParams
+from seacue.rigsim.server import make_mock_rig
 
 BEHAVIOURS = ("normal", "stuck", "silent-after-engage")
 

@@ -36,7 +36,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import attack_tools as at
 
 from seacue.frames import G
-from seacue.platform.moog import (
+from seacue.link.moog import (
     CommandMode,
     MoogFault,
     MoogIO,
@@ -44,7 +44,7 @@ from seacue.platform.moog import (
     MoogState,
     encode_response,
 )
-from seacue.platform.native import (
+from seacue.link.native import (
     Command,
     Fault,
     Feedback,
@@ -335,7 +335,7 @@ def test_third_party_commands_the_rig_fault(tmp_path, service_tools):
     # counted), the host keeps control and its run ends normally. (A rig that does not bind
     # to its host is caught on the host side instead: its feedback then carries a seq this
     # host did not send, and the session latches "another host commands the rig"; see
-    # tests/service/test_limit_chain.py and tests/platform/test_mockrig.py.)
+    # tests/service/test_limit_chain.py and tests/rigsim/test_native_mock.py.)
     assert not followed and dropped == 0, msg
     assert code == 0, msg
     assert rig.summary["rejected_by_reason"].get("foreign_host", 0) >= k - 1, rig.summary

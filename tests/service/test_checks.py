@@ -9,7 +9,6 @@ import socket
 import pytest
 
 from seacue.cli import main
-from seacue.platform.rigconfig import load_rig_config
 from seacue.service.checks import (
     check_config,
     cross_checks,
@@ -18,6 +17,7 @@ from seacue.service.checks import (
     washout_bounds,
 )
 from seacue.service.config import EXAMPLE_CONFIG, load_config, parse_config
+from seacue.service.rigfile import load_rig_config
 
 DATA = __import__("pathlib").Path(__file__).resolve().parents[1] / "data"
 

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from seacue.platform.mockproc import MockRigProcess
+from seacue.rigsim.process import MockRigProcess
 
 pytestmark = pytest.mark.slow
 

@@ -11,12 +11,12 @@ import pytest
 
 from seacue.errors import ConfigError, ProtocolError
 from seacue.frames import G
+from seacue.link.moog import MCW, MoogConfig, decode_frame
+from seacue.link.native import decode_command
+from seacue.link.template import TemplateConfig, TemplateDecoder, TemplateFormat
 from seacue.platform import StewartGeometry, inverse_kinematics
-from seacue.platform.mockrig import MockRigParams
-from seacue.platform.mockserve import make_mock_rig
-from seacue.platform.moog import MCW, MoogConfig, decode_frame
-from seacue.platform.native import decode_command
-from seacue.platform.template import TemplateConfig, TemplateDecoder, TemplateFormat
+from seacue.rigsim.native import MockRigParams
+from seacue.rigsim.server import make_mock_rig
 from seacue.service.config import ServiceConfig
 from seacue.service.runner import ExitCode, ServiceRunner
 
@@ -245,7 +245,7 @@ class StuckRig:
         return self.rig.handle_input(data, now)
 
     def reply(self, now):
-        from seacue.platform.native import decode_feedback, encode_feedback
+        from seacue.link.native import decode_feedback, encode_feedback
 
         fb = decode_feedback(self.rig.reply(now))
         if self.stuck:
@@ -286,8 +286,8 @@ def test_a_rig_that_follows_shows_a_small_following_error():
 
 
 def test_foreign_seq_latches_another_host_fault():
-    from seacue.platform.codec import RigSession, RigStatus, Setpoint, StatusState
-    from seacue.platform.native import NativeCodec
+    from seacue.link.codec import RigSession, RigStatus, Setpoint, StatusState
+    from seacue.link.native import NativeCodec
 
     s = RigSession(NativeCodec(GEOM), GEOM, soft_start_s=0.0)
     s.request_engage()
@@ -302,8 +302,8 @@ def test_foreign_seq_latches_another_host_fault():
 
 
 def test_repeated_stroke_rejections_latch_a_fault():
-    from seacue.platform.codec import RigSession, RigStatus, Setpoint, StatusState
-    from seacue.platform.native import NativeCodec
+    from seacue.link.codec import RigSession, RigStatus, Setpoint, StatusState
+    from seacue.link.native import NativeCodec
 
     s = RigSession(NativeCodec(GEOM), GEOM, soft_start_s=0.0)
     s.request_engage()
@@ -417,7 +417,7 @@ def test_jog_refuses_amplitudes_outside_the_workspace_and_moves_one_actuator():
 
 
 def test_link_key_file_selects_native_protocol_v2(tmp_path):
-    from seacue.platform.mockrig import MockRig
+    from seacue.rigsim.native import MockRig
     from seacue.wire import load_key
 
     key_file = tmp_path / "rig.key"

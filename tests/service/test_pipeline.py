@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from seacue.frames import G
+from seacue.link.native import Kind
 from seacue.platform import StewartGeometry
-from seacue.platform.native import Kind
 from seacue.service.config import ServiceConfig
 from seacue.service.runner import ServiceRunner
 

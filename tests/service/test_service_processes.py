@@ -15,7 +15,7 @@ import pytest
 
 from seacue.motion import read_columns_csv
 from seacue.platform import StewartGeometry
-from seacue.platform.mockproc import MockRigProcess
+from seacue.rigsim.process import MockRigProcess
 from seacue.service.motioninput import encode_motion
 from seacue.service.telemetry import read_telemetry
 

@@ -19,7 +19,7 @@ import time
 
 import pytest
 
-from seacue.platform.mockproc import MockRigProcess
+from seacue.rigsim.process import MockRigProcess
 
 pytestmark = pytest.mark.soak
 

@@ -10,7 +10,7 @@ import time
 import numpy as np
 import pytest
 
-from seacue.platform.mockproc import MockRigProcess
+from seacue.rigsim.process import MockRigProcess
 from seacue.service.telemetry import (
     COLUMNS,
     FORMAT_VERSION,

@@ -6,12 +6,12 @@ import math
 import numpy as np
 import pytest
 
-from seacue.ship.components import WaveComponents
+from seacue.ship.compiled import CompiledShip, reference_run
 from seacue.ship.dynamics import ModelConfig
 from seacue.ship.loads import DriftSeries
 from seacue.ship.presets import BULK_160, KVLCC2_MODEL
-from seacue.ship.runner import CompiledShip, reference_run
 from seacue.ship.seakeeping import waves_as_arrays
+from seacue.ship.waves.components import WaveComponents
 
 
 def _controls(n, rudder_deg, rps):

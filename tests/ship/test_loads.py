@@ -6,8 +6,9 @@ import math
 import numpy as np
 import pytest
 
+from seacue.compiled.ops import MATH_OPS
 from seacue.frames import G
-from seacue.ship.components import WaveComponents
+from seacue.ship.compiled import CompiledShip
 from seacue.ship.dynamics import ModelConfig
 from seacue.ship.loads import (
     DriftSeries,
@@ -17,9 +18,9 @@ from seacue.ship.loads import (
     wind_coefficients,
     wind_loads,
 )
-from seacue.ship.mmg import MATH_OPS, mmg_forces
+from seacue.ship.mmg import mmg_forces
 from seacue.ship.presets import BULK_160, KVLCC2, KVLCC2_MODEL, ship_preset
-from seacue.ship.runner import CompiledShip
+from seacue.ship.waves.components import WaveComponents
 
 W = Windage(
     frontal_area=400.0,

@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 
+from seacue.compiled.ops import MATH_OPS
 from seacue.frames import G
-from seacue.ship.components import WaveComponents
+from seacue.ship.compiled import CompiledShip
 from seacue.ship.dynamics import ModelConfig
 from seacue.ship.maneuvers import Maneuvers
-from seacue.ship.mmg import MATH_OPS, mmg_forces
+from seacue.ship.mmg import mmg_forces
 from seacue.ship.presets import BULK_160, KVLCC2, KVLCC2_MODEL, PRESETS
-from seacue.ship.runner import CompiledShip
 from seacue.ship.seakeeping import (
     ComponentSea,
     HullPoints,
@@ -21,6 +21,7 @@ from seacue.ship.seakeeping import (
     waterplane_properties,
     waves_as_arrays,
 )
+from seacue.ship.waves.components import WaveComponents
 
 
 def _period(t, y):

@@ -3,8 +3,8 @@
 - :class:`ClassicalWashout` with :class:`ClassicalParams` (Reid & Nahon structure, with an
   attitude channel for ship motion) and the named sets :data:`SHIP_ATTITUDE` (the default),
   :data:`SHIP_CLASSICAL` and :data:`FLIGHT_CLASSICAL`.
-- :mod:`seacue.cueing.filters`: the discrete filter blocks they are built from.
-- :mod:`seacue.cueing.evaluate`: perceived error and workspace use of a washout on a motion.
+- :mod:`seacue.filters`: the discrete filter blocks they are built from.
+- :mod:`seacue.tools.evaluate`: perceived error and workspace use of a washout on a motion.
 """
 
 from seacue.cueing.classical import (
@@ -14,7 +14,7 @@ from seacue.cueing.classical import (
     ClassicalParams,
     ClassicalWashout,
 )
-from seacue.cueing.filters import ContinuousFilter, FilterBank
+from seacue.filters import ContinuousFilter, FilterBank
 
 __all__ = [
     "FLIGHT_CLASSICAL",

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from seacue.configtools import check_keys
+from seacue.config import check_keys
 from seacue.cueing.classical import (
     FLIGHT_CLASSICAL,
     SHIP_ATTITUDE,

@@ -5,7 +5,7 @@ parameter set as one C call: the same blocks in the same order (the attitude cha
 gravity term, the soft limiters, the tilt low-pass with its angle and rate limits, the
 rotation of the specific force by the platform attitude, the position and angle filters as
 their discrete state-space step matrices), written once as a CasADi SX graph with the
-parameter set's numbers in it, compiled and cached by :func:`seacue.ccache.compile_casadi`
+parameter set's numbers in it, compiled and cached by :func:`seacue.compiled.cache.compile_casadi`
 (one library per parameter set and sample time, built in a second or two the first time).
 
 The Python class stays the reference and the offline tool (``run``, the plots, the tuning):
@@ -23,16 +23,16 @@ import logging
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from seacue.ccache import compile_casadi
+from seacue.arrays import FloatArray
+from seacue.compiled.cache import compile_casadi
 from seacue.cueing.classical import ClassicalWashout, rotate_to_inertial
 from seacue.frames import G
 
 __all__ = ["CompiledWashout", "compiled_washout"]
 
 log = logging.getLogger(__name__)
-FloatArray = NDArray[np.float64]
 
 _cache: dict[str, Any] = {}
 

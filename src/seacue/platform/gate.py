@@ -36,15 +36,14 @@ import dataclasses
 import math
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from seacue.arrays import FloatArray
 from seacue.errors import KinematicsError
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.workspace import ActuatorRateLimiter
 
 __all__ = ["FollowingMonitor", "MotionGate"]
-
-FloatArray = NDArray[np.float64]
 
 
 class MotionGate:

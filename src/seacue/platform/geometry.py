@@ -14,14 +14,13 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from seacue.configtools import check_keys, get_float, get_floats, load_toml
+from seacue.arrays import FloatArray
+from seacue.config import check_keys, get_float, get_floats, load_toml
 from seacue.errors import ConfigError, KinematicsError
 
 __all__ = ["StewartGeometry", "joint_circle"]
-
-FloatArray = NDArray[np.float64]
 
 
 def joint_circle(radius: float, angles_deg: ArrayLike) -> FloatArray:

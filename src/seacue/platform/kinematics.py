@@ -34,14 +34,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from scipy.linalg import lapack
 
+from seacue.arrays import FloatArray
 from seacue.errors import KinematicsError
 from seacue.frames import euler_to_matrix
 from seacue.platform.geometry import StewartGeometry
 
-#: Newton steps of one compiled call (seacue.platform.fkfast.STEPS).
+#: Newton steps of one compiled call (seacue.platform.forward.STEPS).
 _FAST_STEPS = 3
 
 __all__ = [
@@ -50,8 +51,6 @@ __all__ = [
     "inverse_kinematics",
     "length_jacobian",
 ]
-
-FloatArray = NDArray[np.float64]
 
 
 def _poses(pose: ArrayLike) -> tuple[FloatArray, bool]:
@@ -181,7 +180,7 @@ def forward_kinematics(
     max_iter : int
         Iteration limit.
     compiled : bool
-        First try the compiled Newton steps of :mod:`seacue.platform.fkfast` (the same
+        First try the compiled Newton steps of :mod:`seacue.platform.forward` (the same
         iteration in C; accepted only when its residual is below ``tol``, otherwise the Python
         iteration goes on from its result).
 
@@ -214,7 +213,7 @@ def forward_kinematics(
             raise KinematicsError(f"guess must be six finite values, got {g!r}")
         x, y, z, r, p, w = g.tolist()
     if compiled and max_iter >= _FAST_STEPS:
-        from seacue.platform.fkfast import compiled_fk
+        from seacue.platform.forward import compiled_fk
 
         fast = compiled_fk(geometry)
         if fast is not None:

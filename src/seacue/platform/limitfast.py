@@ -7,7 +7,7 @@ formulas written once as a CasADi SX graph (lengths
 then the acceleration and velocity limits, then the band ``[lo, hi]``), plus what the service
 reads from them (the lengths' extremes, the largest change the limiter made, the stroke use).
 The rig's joints, home height and limits are inputs, so one library serves every geometry;
-it is compiled and cached by :func:`seacue.ccache.compile_casadi`.
+it is compiled and cached by :func:`seacue.compiled.cache.compile_casadi`.
 
 It is a pure function of the pose and the limiter's state: the caller commits the new state.
 The Python blocks stay the reference (the tests compare the two) and the path for everything
@@ -21,14 +21,12 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from seacue.ccache import lazy_compiled
-from seacue.platform.fkfast import sx_lengths
+from seacue.arrays import FloatArray
+from seacue.compiled.cache import lazy_compiled
+from seacue.platform.forward import sx_lengths
 
 __all__ = ["CompiledLimit", "compiled_limit"]
-
-FloatArray = NDArray[np.float64]
 
 
 def _build() -> Any:

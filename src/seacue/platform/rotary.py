@@ -42,14 +42,13 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from seacue.arrays import FloatArray
 from seacue.errors import KinematicsError
 from seacue.frames import euler_to_matrix
 from seacue.platform.geometry import _joints, joint_circle
 from seacue.platform.kinematics import _poses
 
 __all__ = ["RotaryGeometry", "ServoSolution", "servo_angles"]
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True, eq=False)
@@ -172,14 +171,6 @@ class RotaryGeometry:
         if single:
             return ServoSolution(alpha[0], ok[0])
         return ServoSolution(alpha, ok)
-
-    def horn_ends(self, angles: ArrayLike) -> FloatArray:
-        """Horn end positions (6, 3) in the base frame for servo angles (6,) [rad]."""
-        al = np.asarray(angles, dtype=np.float64)
-        a = self.horn_length
-        return self.base_joints + a * np.column_stack(
-            [np.cos(al) * self._cos_beta, np.cos(al) * self._sin_beta, -np.sin(al)]
-        )
 
 
 @dataclass(frozen=True)

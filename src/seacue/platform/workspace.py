@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from seacue.arrays import FloatArray
 from seacue.errors import KinematicsError
 from seacue.frames import euler_to_matrix
 from seacue.platform.geometry import StewartGeometry
@@ -49,7 +50,6 @@ __all__ = [
     "limit_pose",
 ]
 
-FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
 #: Names of the pose components, in pose order.
@@ -407,7 +407,7 @@ class ActuatorRateLimiter:
         others alone would make a pose nobody commanded.
 
         Written with scalars (it runs every tick; numpy's per-call overhead dominates on six
-        values); :meth:`_braking_speed` is the same formula for arrays.
+        values).
         """
         tgt = [float(x) for x in np.asarray(target, dtype=np.float64).reshape(6)]
         cur = self.lengths.tolist()
@@ -434,15 +434,6 @@ class ActuatorRateLimiter:
         self.velocity = (out - self.lengths) / dt
         self.lengths = out
         return out.copy()
-
-    def _braking_speed(self, dist: FloatArray) -> FloatArray:
-        """Largest speed [m/s] from which the actuator stops within ``dist`` [m] (see class)."""
-        adt2 = self.max_acceleration * self.dt * self.dt
-        n = np.floor((np.sqrt(1.0 + 8.0 * dist / adt2) - 1.0) / 2.0)
-        # Guard the floor against round-off at the breakpoints.
-        n = np.where(adt2 * n * (n + 1.0) / 2.0 > dist, n - 1.0, n)
-        n = np.maximum(n, 0.0)
-        return (dist + adt2 * n * (n + 1.0) / 2.0) / ((n + 1.0) * self.dt)
 
     def run(self, targets: ArrayLike) -> FloatArray:
         """A whole series (n, 6) of targets from the present state; returns (n, 6)."""

@@ -210,7 +210,7 @@ def _key_files(cfg: Any) -> list[Finding]:
 
 
 def _ports(cfg: Any) -> list[Finding]:
-    from seacue.platform.transport import parse_url
+    from seacue.link.transport import parse_url
 
     out: list[Finding] = []
     if cfg.source.kind == "udp":
@@ -386,7 +386,7 @@ def _merge(
 
 
 def _moog_envelope(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Finding]:
-    from seacue.platform.moog import DOF_ORDER
+    from seacue.link.moog import DOF_ORDER
 
     m = cfg.moog
     found = []
@@ -461,7 +461,7 @@ def _template_range(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Findi
 
 
 def _ramp_speed() -> float:
-    from seacue.platform.codec import RigSession
+    from seacue.link.codec import RigSession
 
     return float(RigSession.__dataclass_fields__["ramp_speed"].default)
 
@@ -546,7 +546,7 @@ def rig_checks(cfg: Any, rig: Any = None, rig_origin: str = "rig config") -> lis
     ----------
     cfg : ServiceConfig
     rig : RigConfig, optional
-        A mock rig's configuration (:func:`seacue.platform.rigconfig.load_rig_config`);
+        A mock rig's configuration (:func:`seacue.service.rigfile.load_rig_config`);
         None: only the published 6DOF2000E figures, for the Moog protocol.
     rig_origin : str
         The rig file's name, for the messages.
@@ -605,7 +605,7 @@ def rig_checks(cfg: Any, rig: Any = None, rig_origin: str = "rig config") -> lis
                         "would read the frames differently",
                     )
                 )
-        from seacue.platform.mockrig import MockRigParams
+        from seacue.rigsim.native import MockRigParams
 
         params = MockRigParams(**rig.mock_rig)
         if cfg.dt >= params.timeout_s:

@@ -16,14 +16,14 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from seacue.configtools import check_keys, get_bool, get_float, get_str
+from seacue.config import check_keys, get_bool, get_float, get_str
 from seacue.cueing.classical import ClassicalParams
 from seacue.cueing.presets import classical_params_from_table
 from seacue.errors import ConfigError, SeacueError
+from seacue.link.moog import MoogConfig
+from seacue.link.template import TemplateConfig
+from seacue.link.transport import parse_url
 from seacue.platform.geometry import StewartGeometry
-from seacue.platform.moog import MoogConfig
-from seacue.platform.template import TemplateConfig
-from seacue.platform.transport import parse_url
 
 __all__ = [
     "EXAMPLE_CONFIG",
@@ -101,10 +101,10 @@ class SourceSettings:
         For ``udp``: address to listen on.
     file, format, loop, speed : for ``replay``
         Path, log format (``"auto"``, ``"seacue"`` or an IMU format of
-        :func:`seacue.tools.imulog.read_imu_log`), replay again at the end, time scale [-].
+        :func:`seacue.imu.readers.read_imu_log`), replay again at the end, time scale [-].
     mounting, specific_force, acc_sign : for ``replay`` of an IMU log
         How the sensor sits in the vehicle (required for IMU logs, e.g. ``"FLU"``; see
-        :func:`seacue.tools.imumotion.to_vehicle_motion`), how to get specific force
+        :func:`seacue.imu.motion.to_vehicle_motion`), how to get specific force
         (``"measured"``, or ``"gravity"`` / ``"gravity+centripetal"`` for logs without
         accelerations), and the accelerometer sign convention.
     stale_s : float
@@ -226,7 +226,7 @@ class ServiceConfig:
     geometry: StewartGeometry = field(default_factory=StewartGeometry.default)
     moog: MoogConfig = field(default_factory=MoogConfig)
     template: TemplateConfig = field(default_factory=TemplateConfig)
-    #: ``[mock_rig]``: keyword arguments of :class:`~seacue.platform.mockrig.MockRigParams`
+    #: ``[mock_rig]``: keyword arguments of :class:`~seacue.rigsim.native.MockRigParams`
     #: for ``seacue mock-rig --config`` (``seacue run`` ignores them).
     mock_rig: dict[str, Any] = field(default_factory=dict)
     link: LinkSettings = field(default_factory=LinkSettings)
@@ -440,7 +440,7 @@ def parse_config(doc: dict[str, Any], origin: str = "<config>", text: str = "") 
     if "template" in doc:
         kw["template"] = TemplateConfig.from_dict(_table(doc, "template", f), f"{f}: template")
     if "mock_rig" in doc:
-        from seacue.platform.rigconfig import parse_mock_rig
+        from seacue.service.rigfile import parse_mock_rig
 
         kw["mock_rig"] = parse_mock_rig(doc["mock_rig"], f)
     ln = _table(doc, "link", f)

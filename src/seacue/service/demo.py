@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from seacue.errors import SeacueError
-from seacue.platform.mockproc import MockRigProcess
+from seacue.rigsim.process import MockRigProcess
 from seacue.service.config import ServiceConfig, TelemetrySettings
 from seacue.service.runner import ServiceRunner
 from seacue.service.telemetry import plot_telemetry, read_telemetry

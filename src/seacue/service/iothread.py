@@ -14,7 +14,7 @@ import collections
 import logging
 import threading
 
-from seacue.platform.transport import RigTransport
+from seacue.link.transport import RigTransport
 
 __all__ = ["ThreadedSender"]
 

@@ -23,8 +23,8 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from seacue.arrays import FloatArray
 from seacue.errors import ConfigError, KinematicsError
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
@@ -32,7 +32,6 @@ from seacue.service.runner import ServiceRunner
 
 __all__ = ["DOF_NAMES", "JogRunner", "JogSource", "jog_cue", "jog_path", "run_jog"]
 
-FloatArray = NDArray[np.float64]
 
 #: Pose components by name, in pose order; the last three are angles.
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")

@@ -47,8 +47,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from seacue.arrays import FloatArray
 from seacue.errors import ProtocolError
 from seacue.wire import check_frame, check_mac_frame, seal_crc, seal_mac, seq_newer
 
@@ -70,7 +70,6 @@ __all__ = [
     "reason_of",
 ]
 
-FloatArray = NDArray[np.float64]
 
 MOTION_MAGIC = b"SQM1"
 MOTION_MAGIC_V2 = b"SQM2"

@@ -48,11 +48,11 @@ import math
 from collections import deque
 
 import numpy as np
-from numpy.typing import NDArray
+
+from seacue.arrays import FloatArray
 
 __all__ = ["OFFSET_SLEW", "OFFSET_WINDOW_S", "RESAMPLE_MODES", "Resampler"]
 
-FloatArray = NDArray[np.float64]
 RESAMPLE_MODES = ("interpolate", "extrapolate", "hold")
 #: Span of the sliding window of the clock-offset minimum [s].
 OFFSET_WINDOW_S = 4.0

@@ -16,7 +16,7 @@ Each tick, on a fixed-rate monotonic schedule
    narrowed to the codec's value range), inverse kinematics, the actuator rate limiter
    (velocity and acceleration), and a check that holds the last safe setpoint if anything is
    non-finite or outside the band (counted);
-5. hand the setpoint to the :class:`~seacue.platform.codec.RigSession`, which runs the rig's
+5. hand the setpoint to the :class:`~seacue.link.codec.RigSession`, which runs the rig's
    life cycle (connect, engage, run, park), its fault latch and watchdogs (feedback, foreign
    seq, following error, repeated rig faults) and the last gate
    (:class:`~seacue.platform.gate.MotionGate`: every frame as the rig reads it against the
@@ -59,17 +59,17 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from seacue.arrays import FloatArray
 from seacue.cueing.classical import ClassicalWashout
 from seacue.cueing.washfast import CompiledWashout, compiled_washout
 from seacue.errors import ConfigError, KinematicsError
-from seacue.platform.codec import Phase, RigCodec, RigSession, RigStatus, Setpoint, StatusState
+from seacue.link.codec import Phase, RigCodec, RigSession, RigStatus, Setpoint, StatusState
+from seacue.link.transport import RigTransport, open_transport
 from seacue.platform.gate import FollowingMonitor, MotionGate
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
 from seacue.platform.limitfast import compiled_limit
-from seacue.platform.transport import RigTransport, open_transport
 from seacue.platform.workspace import ActuatorRateLimiter, Workspace
 from seacue.service.config import ServiceConfig
 from seacue.service.iothread import ThreadedSender
@@ -80,7 +80,6 @@ from seacue.service.telemetry import NO_FEEDBACK, open_telemetry
 __all__ = ["ExitCode", "ServiceRunner", "make_codec"]
 
 log = logging.getLogger(__name__)
-FloatArray = NDArray[np.float64]
 
 
 class ExitCode:
@@ -97,17 +96,17 @@ def make_codec(cfg: ServiceConfig) -> RigCodec:
     """The codec of ``cfg.link.protocol``."""
     g = cfg.geometry
     if cfg.link.protocol == "native":
-        from seacue.platform.native import NativeCodec
+        from seacue.link.native import NativeCodec
 
         # No geometry: forward kinematics of every feedback would cost ~50 us per tick; the
         # stroke still guards every command on the wire.
         return NativeCodec(None, stroke=g.stroke, **_native_key(cfg))
     if cfg.link.protocol == "moog":
-        from seacue.platform.moog import MoogCodec
+        from seacue.link.moog import MoogCodec
 
         return MoogCodec(cfg.moog, g)
     if cfg.link.protocol == "template":
-        from seacue.platform.template import TemplateCodec
+        from seacue.link.template import TemplateCodec
 
         return TemplateCodec(cfg.template, g.stroke, geometry=g)
     raise ConfigError(f"link.protocol: unknown protocol {cfg.link.protocol!r}")
@@ -249,7 +248,7 @@ class ServiceRunner:
         self._fast = compiled_limit(g, self.rate_limiter, lo, hi)
         self._pose_codec = cfg.link.protocol == "moog" and cfg.moog.mode == "dof"
         if self._pose_codec:
-            from seacue.platform.fkfast import compiled_fk
+            from seacue.platform.forward import compiled_fk
 
             compiled_fk(g)  # load the compiled FK now, not inside the real-time loop
         # The gate checks the values as the rig reads them against the stroke and what the
@@ -291,7 +290,7 @@ class ServiceRunner:
         # Native feedback over a serial line arrives as a byte stream, not datagrams.
         self._framer: Any = None
         if cfg.link.protocol == "native" and cfg.link.url.startswith(("serial:", "loop:")):
-            from seacue.platform.native import FEEDBACK_MAGIC, NativeStreamDecoder
+            from seacue.link.native import FEEDBACK_MAGIC, NativeStreamDecoder
 
             self._framer = NativeStreamDecoder(FEEDBACK_MAGIC, getattr(self.codec, "key", None))
         self.status_cb = status

@@ -28,8 +28,8 @@ from collections import Counter
 from typing import Any, Protocol
 
 import numpy as np
-from numpy.typing import NDArray
 
+from seacue.arrays import FloatArray
 from seacue.errors import ConfigError, MotionDataError, ProtocolError, SeacueError
 from seacue.motion import VehicleMotion
 from seacue.service.motioninput import JSON_MAX_BYTES, MotionInputReceiver, reason_of
@@ -46,7 +46,6 @@ __all__ = [
 ]
 
 log = logging.getLogger(__name__)
-FloatArray = NDArray[np.float64]
 Sample = tuple[FloatArray, FloatArray, FloatArray]
 HEALTH_STATES = ("no data yet", "ok", "rejecting", "silent")
 #: Most datagrams taken off the socket in one read (decoded or not) [-].
@@ -514,7 +513,7 @@ class ReplaySource(_Status):
 
 def load_replay(settings: Any, rate_hz: float) -> VehicleMotion:
     """A recording as :class:`VehicleMotion`: a seacue VehicleMotion CSV, or an IMU log
-    converted to body axes on a uniform grid at ``rate_hz`` (:mod:`seacue.tools.imumotion`)."""
+    converted to body axes on a uniform grid at ``rate_hz`` (:mod:`seacue.imu.motion`)."""
     path, fmt = settings.file, settings.format
     if fmt in ("auto", "seacue"):
         try:
@@ -522,8 +521,8 @@ def load_replay(settings: Any, rate_hz: float) -> VehicleMotion:
         except MotionDataError:
             if fmt == "seacue":
                 raise
-    from seacue.tools.imulog import read_imu_log
-    from seacue.tools.imumotion import to_vehicle_motion
+    from seacue.imu.motion import to_vehicle_motion
+    from seacue.imu.readers import read_imu_log
 
     log_ = read_imu_log(path, format=fmt)
     if settings.mounting is None:

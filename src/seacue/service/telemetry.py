@@ -7,7 +7,7 @@ washout used, NaN before the first); ``source_age`` [s]; ``cue_gain`` [0-1] (1 =
 pose_yaw`` [rad] (before the actuator rate limiter, whose output is the lengths); ``phase``
 (one of :data:`PHASES`); commanded lengths ``cmd_l1..cmd_l6`` [m]; from the newest rig
 feedback ``fb_l1..fb_l6`` [m] (NaN before the first) and ``rig_state`` (a
-:class:`~seacue.platform.codec.StatusState` name, ``"NONE"`` before the first feedback);
+:class:`~seacue.link.codec.StatusState` name, ``"NONE"`` before the first feedback);
 ``compute_us`` [us], the previous tick's compute time; ``input_age`` [s], the age of the
 newest accepted input sample; ``input_mode`` (one of :data:`INPUT_MODES`); ``gate`` (the last
 gate's interventions this tick, reasons joined by ``+``, ``""`` if none); ``refusal`` (the
@@ -54,8 +54,9 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from seacue.arrays import FloatArray
 from seacue.errors import ConfigError, SeacueError
-from seacue.platform.codec import Phase, StatusState
+from seacue.link.codec import Phase, StatusState
 
 __all__ = [
     "COLUMNS",
@@ -74,7 +75,6 @@ __all__ = [
 ]
 
 log = logging.getLogger(__name__)
-FloatArray = NDArray[np.float64]
 
 FORMAT_VERSION = "seacue telemetry v3"
 

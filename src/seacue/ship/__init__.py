@@ -24,12 +24,10 @@ Manoeuvring (the MMG standard method with roll, heave and pitch, wind, current a
 Importing :mod:`seacue.ship` does not import CasADi; the model functions do when built.
 """
 
-from seacue.ship.components import WaveComponents
+from seacue.ship.compiled import CompiledShip, reference_run
 from seacue.ship.dynamics import ModelConfig, ShipModel
 from seacue.ship.linear import CARGO_160, LinearSeakeeping, LinearShipParams
 from seacue.ship.maneuvers import Maneuvers, TurningResult, ZigzagResult
-from seacue.ship.ocean import OceanFrame, OceanSurface
-from seacue.ship.oceanpoints import OceanComponents
 from seacue.ship.presets import (
     BULK_160,
     KVLCC2,
@@ -39,7 +37,6 @@ from seacue.ship.presets import (
     ShipParams,
     ship_preset,
 )
-from seacue.ship.runner import CompiledShip, reference_run
 from seacue.ship.simulation import (
     SCENARIOS,
     Scenario,
@@ -47,7 +44,10 @@ from seacue.ship.simulation import (
     ShipSimulation,
     scenario_preset,
 )
-from seacue.ship.spectra import (
+from seacue.ship.waves.components import WaveComponents
+from seacue.ship.waves.ocean import OceanFrame, OceanSurface
+from seacue.ship.waves.sampling import OceanComponents
+from seacue.ship.waves.spectra import (
     cos2s_spreading,
     cosn_spreading,
     directional_wavenumber_spectrum,

@@ -77,7 +77,7 @@ def specific_force_at(model: Any, x: Any, u: Any, p: Any, lever: Any) -> tuple[A
     """
     import casadi as ca
 
-    from seacue.ship.mmg import CASADI_OPS as ops
+    from seacue.compiled.ops import CASADI_OPS as ops
 
     i = model.idx
     c = model.config

@@ -23,7 +23,7 @@ reads and writes numpy memory in place: a ``(nu, n)`` CasADi matrix is a C-order
 array of shape ``(n, nu)``, so time stays on axis 0.
 
 :func:`compile_functions` generates C for these with CasADi, compiles and caches it
-(:func:`seacue.ccache.compile_casadi`: the system C compiler, a per-user cache keyed by the
+(:func:`seacue.compiled.cache.compile_casadi`: the system C compiler, a per-user cache keyed by the
 code's hash, so each model is compiled once per machine). Without a working compiler the
 symbolic Functions run in CasADi's virtual machine and a warning is logged.
 
@@ -43,10 +43,10 @@ import sys
 from dataclasses import dataclass
 from typing import Any
 
-from seacue.ccache import cache_dir, compile_casadi
+from seacue.compiled.cache import cache_dir, compile_casadi
+from seacue.compiled.ops import CASADI_OPS
 from seacue.ship.bridge import specific_force_at
 from seacue.ship.dynamics import ShipModel
-from seacue.ship.mmg import CASADI_OPS
 
 __all__ = ["ModelFunctions", "build_functions", "cache_dir", "compile_functions"]
 

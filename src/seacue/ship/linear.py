@@ -49,17 +49,16 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from seacue.arrays import FloatArray
 from seacue.errors import SeacueError
 from seacue.frames import G, body_rates_from_euler_rates, euler_to_matrix
 from seacue.motion import VehicleMotion
 from seacue.ship.bridge import lever_arm_acceleration
-from seacue.ship.components import WaveComponents
+from seacue.ship.waves.components import WaveComponents
 
 __all__ = ["CARGO_160", "LinearSeakeeping", "LinearShipParams"]
-
-FloatArray = NDArray[np.float64]
 
 
 def _positive(name: str, value: float) -> None:

@@ -53,12 +53,13 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from seacue.arrays import FloatArray
 from seacue.errors import SeacueError
 from seacue.frames import G
-from seacue.ship.components import WaveComponents
 from seacue.ship.seakeeping import waterplane_exponent
+from seacue.ship.waves.components import WaveComponents
 
 __all__ = [
     "ISHERWOOD_CN",
@@ -71,7 +72,6 @@ __all__ = [
     "wind_loads",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: Isherwood (1972), surge: rows gamma = 0, 10, ..., 180 deg; columns A0..A6.
 ISHERWOOD_CX = np.array(

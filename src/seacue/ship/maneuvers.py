@@ -34,16 +34,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from seacue.arrays import FloatArray
 from seacue.errors import SeacueError
+from seacue.ship.compiled import CompiledShip
 from seacue.ship.dynamics import ModelConfig
 from seacue.ship.presets import ShipParams
-from seacue.ship.runner import CompiledShip
 
 __all__ = ["Maneuvers", "TurningResult", "ZigzagResult"]
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

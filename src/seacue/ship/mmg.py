@@ -50,15 +50,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
-from types import SimpleNamespace
 from typing import Any
 
+from seacue.compiled.ops import MATH_OPS
 from seacue.errors import SeacueError
 from seacue.frames import G
 
 __all__ = [
-    "CASADI_OPS",
-    "MATH_OPS",
     "HullCoefficients",
     "PropellerParams",
     "RudderParams",
@@ -231,55 +229,6 @@ class RudderParams:
         _positive(self, "A_R", "H_R", "epsilon", "f_alpha", "rate", "max_angle")
         if not 0.0 <= self.kappa <= 1.0:
             raise SeacueError(f"RudderParams.kappa must be in [0, 1], got {self.kappa}")
-
-
-def _math_if_else(c: Any, a: Any, b: Any) -> Any:
-    return a if c else b
-
-
-#: Plain-Python operations (for the reference model).
-MATH_OPS = SimpleNamespace(
-    sqrt=math.sqrt,
-    exp=math.exp,
-    sin=math.sin,
-    cos=math.cos,
-    atan2=math.atan2,
-    fabs=abs,
-    fmax=max,
-    fmin=min,
-    if_else=_math_if_else,
-)
-
-
-def _casadi_ops() -> SimpleNamespace:
-    import casadi as ca
-
-    return SimpleNamespace(
-        sqrt=ca.sqrt,
-        exp=ca.exp,
-        sin=ca.sin,
-        cos=ca.cos,
-        atan2=ca.atan2,
-        fabs=ca.fabs,
-        fmax=ca.fmax,
-        fmin=ca.fmin,
-        if_else=ca.if_else,
-    )
-
-
-class _LazyOps:
-    """CasADi operations, imported on first use (no import-time side effects)."""
-
-    _ops: SimpleNamespace | None = None
-
-    def __getattr__(self, name: str) -> Any:
-        if _LazyOps._ops is None:
-            _LazyOps._ops = _casadi_ops()
-        return getattr(_LazyOps._ops, name)
-
-
-#: CasADi operations (for the symbolic model).
-CASADI_OPS: Any = _LazyOps()
 
 
 def propeller_wake_factor(beta_p: Any, prop: PropellerParams, ops: Any = MATH_OPS) -> Any:

@@ -45,8 +45,8 @@ from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
-from numpy.typing import NDArray
 
+from seacue.arrays import FloatArray
 from seacue.errors import SeacueError
 from seacue.frames import G
 from seacue.ship.loads import Windage
@@ -75,7 +75,6 @@ __all__ = [
     "ship_preset",
 ]
 
-FloatArray = NDArray[np.float64]
 
 log = logging.getLogger(__name__)
 

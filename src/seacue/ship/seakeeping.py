@@ -51,12 +51,13 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from seacue.arrays import FloatArray
 from seacue.errors import SeacueError
 from seacue.frames import G
-from seacue.ship.components import WaveComponents
-from seacue.ship.spectra import pressure_attenuation
+from seacue.ship.waves.components import WaveComponents
+from seacue.ship.waves.spectra import pressure_attenuation
 
 __all__ = [
     "ComponentSea",
@@ -67,8 +68,6 @@ __all__ = [
     "component_static_response",
     "waterplane_properties",
 ]
-
-FloatArray = NDArray[np.float64]
 
 
 class SeaSurface(Protocol):
@@ -265,7 +264,7 @@ def component_static_response(
 def waves_as_arrays(waves: WaveComponents, draught: float, smith: bool = True) -> dict[str, Any]:
     """The arrays of :func:`component_static_response` for ``waves`` (Smith factor optional).
 
-    The Smith factor is :func:`seacue.ship.spectra.pressure_attenuation` at the draught, in
+    The Smith factor is :func:`seacue.ship.waves.spectra.pressure_attenuation` at the draught, in
     the water depth of ``waves`` (``waves.depth`` where it has one, deep water otherwise).
     """
     k = waves.k
@@ -286,7 +285,7 @@ class ComponentSea:
 
     ``sample(t, x, y)`` returns ``sum_j a_j K_j cos(k_j (x cos chi_j + y sin chi_j) -
     omega_j t + phase_j)`` with ``K_j = e^{-k_j depth}`` (or its finite-depth form,
-    :func:`seacue.ship.spectra.pressure_attenuation`): the elevation (``depth = 0``) or the
+    :func:`seacue.ship.waves.spectra.pressure_attenuation`): the elevation (``depth = 0``) or the
     equivalent elevation of the pressure at ``depth`` (Smith's correction with ``depth`` =
     the draught; :meth:`seacue.ship.OceanSurface.pressure_equivalent` does the same for an
     FFT patch).

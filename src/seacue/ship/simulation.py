@@ -29,25 +29,23 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from seacue.configtools import check_keys
+from seacue.arrays import FloatArray
+from seacue.config import check_keys
 from seacue.errors import ConfigError, SeacueError
 from seacue.frames import G
 from seacue.motion import VehicleMotion
-from seacue.ship.components import WaveComponents
+from seacue.ship.compiled import CompiledShip
 from seacue.ship.dynamics import ModelConfig, euler_rates
 from seacue.ship.loads import DriftSeries
 from seacue.ship.presets import ShipParams, ship_preset
-from seacue.ship.runner import CompiledShip
 from seacue.ship.seakeeping import HullPoints, SeaSurface, waves_as_arrays
+from seacue.ship.waves.components import WaveComponents
 
 __all__ = ["SCENARIOS", "SEA_MODELS", "Scenario", "ShipRun", "ShipSimulation", "scenario_preset"]
 
 #: The sea models of :class:`Scenario`.
 SEA_MODELS = ("components", "ocean", "ocean-sampled")
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -214,7 +212,7 @@ class Scenario:
         """The sea as an FFT :class:`seacue.ship.OceanSurface` (``None`` in calm water)."""
         if self.hs <= 0.0:
             return None
-        from seacue.ship.ocean import OceanSurface
+        from seacue.ship.waves.ocean import OceanSurface
 
         size = self.ocean_size or 16.0 * G * self.tp**2 / (2.0 * math.pi)
         return OceanSurface.from_sea_state(

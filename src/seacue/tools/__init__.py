@@ -1,30 +1,22 @@
-"""Offline tools: parameter tuning, IMU-log readers, correlation analysis, reports.
+"""Offline jobs: evaluation of a washout on a motion, plots and reports (later tuning,
+correlation, validation and drift).
 
-IMU logs: :func:`read_imu_log` reads Witmotion (binary frames and text logs), phyphox, Xsens,
-PX4 ULog, the real-vessel captures and seacue CSVs into an :class:`ImuLog` in the sensor's
-axes; :func:`to_vehicle_motion` turns one into a :class:`seacue.motion.VehicleMotion`.
-Importing this package loads numpy and scipy only when these names are first used.
+The IMU readers moved to :mod:`seacue.imu`; ``seacue.tools.read_imu_log`` and the other IMU
+names still resolve here, with a :class:`DeprecationWarning`.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["FORMATS", "ImuLog", "Mounting", "imu_info", "read_imu_log", "to_vehicle_motion"]
+from seacue._moved import moved_attribute
 
-_WHERE = {
-    "FORMATS": "seacue.tools.imulog",
-    "ImuLog": "seacue.tools.imulog",
-    "imu_info": "seacue.tools.imulog",
-    "read_imu_log": "seacue.tools.imulog",
-    "Mounting": "seacue.tools.imumotion",
-    "to_vehicle_motion": "seacue.tools.imumotion",
-}
+__all__: list[str] = []
+
+_IMU_NAMES = ("FORMATS", "ImuLog", "Mounting", "imu_info", "read_imu_log", "to_vehicle_motion")
 
 
 def __getattr__(name: str) -> Any:
-    if name in _WHERE:
-        import importlib
-
-        return getattr(importlib.import_module(_WHERE[name]), name)
+    if name in _IMU_NAMES:
+        return moved_attribute("seacue.tools", name, "seacue.imu")
     raise AttributeError(f"module 'seacue.tools' has no attribute {name!r}")

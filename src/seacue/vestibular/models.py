@@ -41,8 +41,9 @@ import numpy as np
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
-from seacue.cueing.filters import ContinuousFilter, FilterBank
+from seacue.arrays import FloatArray
 from seacue.errors import MotionDataError, SeacueError
+from seacue.filters import ContinuousFilter, FilterBank
 
 __all__ = [
     "CANAL_REID_NAHON_1985",
@@ -55,7 +56,6 @@ __all__ = [
     "OtolithParams",
 ]
 
-FloatArray = NDArray[np.float64]
 Vec3 = tuple[float, float, float]
 
 

@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 import scipy.signal
-from numpy.typing import NDArray
 
+from seacue.arrays import FloatArray
 from seacue.errors import MotionDataError
 from seacue.frames import G
 from seacue.motion import PlatformPose, VehicleMotion
@@ -32,7 +32,6 @@ from seacue.vestibular.thresholds import REID_NAHON_1985, Thresholds, dead_band
 
 __all__ = ["ChannelError", "PerceptionReport", "perceived_error", "perceived_signals"]
 
-FloatArray = NDArray[np.float64]
 _F0 = np.array([0.0, 0.0, -G])
 
 

@@ -18,13 +18,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from seacue.arrays import FloatArray
 from seacue.errors import SeacueError
 
 __all__ = ["BENSON_1986_1989", "REID_NAHON_1985", "THRESHOLDS", "Thresholds", "dead_band"]
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,7 @@
+"""Core: formulas written once, compiled to C.
+
+- :mod:`seacue.compiled.ops`: the ``ops`` backends (:data:`MATH_OPS` for plain Python floats,
+  :data:`CASADI_OPS` for CasADi graphs) that a formula is written against;
+- :mod:`seacue.compiled.cache`: C generation from CasADi Functions, the system compiler and a
+  per-user cache of the shared libraries.
+"""

@@ -1,0 +1,138 @@
+"""Reading a rig's configuration file, and the figures ``seacue rig info`` prints.
+
+A rig file is TOML with up to four tables, each optional:
+
+- ``[rig]``: the Stewart geometry (:meth:`StewartGeometry.from_dict`);
+- ``[mock_rig]``: the mock rig's behaviour (:class:`~seacue.rigsim.native.MockRigParams`);
+- ``[moog]``: the Moog 6DOF2000E mapping (:meth:`MoogConfig.from_dict`);
+- ``[template]``: a template output (:meth:`TemplateConfig.from_dict`).
+
+Unknown tables and keys are errors that name them and list the valid ones.
+
+The service config (``seacue run --config``) holds the same four tables, so one file serves
+``seacue run``, ``seacue rig info`` and ``seacue mock-rig``: a file with any of the service's
+other tables (``[service]``, ``[source]``, ``[link]`` ...) is validated whole, as ``seacue
+run`` would, and its rig tables are taken from it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from seacue.config import check_keys, load_toml
+from seacue.errors import ConfigError
+from seacue.link.moog import MoogConfig
+from seacue.link.template import TemplateConfig
+from seacue.platform.geometry import StewartGeometry
+from seacue.platform.kinematics import condition_number
+from seacue.platform.workspace import Workspace
+
+__all__ = ["RigConfig", "load_rig_config", "parse_mock_rig", "rig_info"]
+
+TABLES = ("rig", "mock_rig", "moog", "template")
+
+
+@dataclass(frozen=True)
+class RigConfig:
+    """The parsed tables (defaults where a table is absent); from a service config also its
+    ``link.protocol`` and ``link.url`` (None for a rig file)."""
+
+    geometry: StewartGeometry = field(default_factory=StewartGeometry.default)
+    mock_rig: dict[str, Any] = field(default_factory=dict)
+    moog: MoogConfig = field(default_factory=MoogConfig)
+    template: TemplateConfig = field(default_factory=TemplateConfig)
+    protocol: str | None = None
+    link_url: str | None = None
+
+
+def parse_mock_rig(table: Any, where: str) -> dict[str, Any]:
+    """The ``[mock_rig]`` table: keyword arguments of
+    :class:`~seacue.rigsim.native.MockRigParams`, checked (names and ranges) with
+    ``where`` (the file) named in the error."""
+    from seacue.rigsim.native import MockRigParams
+
+    if not isinstance(table, dict):
+        raise ConfigError(f"{where}: [mock_rig] must be a table")
+    values = dict(table)
+    check_keys(values, MockRigParams.__dataclass_fields__, f"{where}: mock_rig")
+    try:
+        MockRigParams(**values)  # validate now, with the file named in the error
+    except ConfigError as exc:  # it names mock_rig.KEY
+        raise ConfigError(f"{where}: {exc}") from None
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"{where}: mock_rig: {exc}") from None
+    return values
+
+
+def load_rig_config(path: str | Path | None) -> RigConfig:
+    """Read ``path`` (None: every default): a rig file, or a service config (validated whole
+    by :func:`seacue.service.config.parse_config`, its rig tables taken from it).
+
+    Raises
+    ------
+    ConfigError
+        Naming the file, table and key of anything wrong.
+    """
+    if path is None:
+        return RigConfig()
+    doc = load_toml(path)
+    if set(doc) - set(TABLES):
+        from seacue.service.config import TABLES as SERVICE_TABLES
+        from seacue.service.config import parse_config
+
+        check_keys(doc, SERVICE_TABLES, str(path))
+        cfg = parse_config(doc, str(path))
+        return RigConfig(
+            cfg.geometry,
+            dict(cfg.mock_rig),
+            cfg.moog,
+            cfg.template,
+            cfg.link.protocol,
+            cfg.link.url,
+        )
+    for name in TABLES:
+        if name in doc and not isinstance(doc[name], dict):
+            raise ConfigError(f"{path}: [{name}] must be a table")
+    kw: dict[str, Any] = {}
+    if "rig" in doc:
+        kw["geometry"] = StewartGeometry.from_dict(doc["rig"], f"{path}: rig")
+    if "mock_rig" in doc:
+        kw["mock_rig"] = parse_mock_rig(doc["mock_rig"], str(path))
+    if "moog" in doc:
+        kw["moog"] = MoogConfig.from_dict(doc["moog"], f"{path}: moog")
+    if "template" in doc:
+        kw["template"] = TemplateConfig.from_dict(doc["template"], f"{path}: template")
+    return RigConfig(**kw)
+
+
+def rig_info(geometry: StewartGeometry) -> dict[str, Any]:
+    """Home lengths, stroke, limits, single-DOF excursions and the condition number at neutral.
+
+    Returns
+    -------
+    dict
+        ``home_lengths_m``, ``stroke_m``, ``park_length_m``, ``max_velocity_m_s``,
+        ``max_acceleration_m_s2``, ``condition_number_home``, ``excursions``
+        (``{dof: [negative, positive]}`` in m or rad) and ``excursions_deg`` (the rotations
+        in degrees).
+    """
+    exc = Workspace(geometry).excursions()
+    return {
+        "home_lengths_m": geometry.home_lengths.tolist(),
+        "stroke_m": list(geometry.stroke),
+        "park_length_m": float(geometry.park_lengths[0]),
+        "max_velocity_m_s": geometry.max_velocity,
+        "max_acceleration_m_s2": geometry.max_acceleration,
+        "condition_number_home": condition_number(geometry, np.zeros(6)),
+        "excursions": {k: list(v) for k, v in exc.items()},
+        "excursions_deg": {
+            k: [math.degrees(v[0]), math.degrees(v[1])]
+            for k, v in exc.items()
+            if k in ("roll", "pitch", "yaw")
+        },
+    }

@@ -1,0 +1,77 @@
+"""Evaluate a washout on a vehicle motion: perceived error and workspace use.
+
+:func:`evaluate_washout` runs a washout over a :class:`~seacue.motion.VehicleMotion`, turns the
+poses into actuator lengths with the rig's inverse kinematics, and reports the perceived-motion
+metrics of :func:`seacue.vestibular.perceived_error` beside :func:`workspace_use`.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from seacue.arrays import FloatArray
+from seacue.motion import PlatformPose, VehicleMotion
+from seacue.platform.geometry import StewartGeometry
+from seacue.platform.kinematics import inverse_kinematics
+from seacue.vestibular.perception import perceived_error
+from seacue.vestibular.thresholds import REID_NAHON_1985, Thresholds
+
+__all__ = ["evaluate_washout", "workspace_use"]
+
+
+class _RunsSeries(Protocol):
+    def run(
+        self, f_body: ArrayLike, omega_body: ArrayLike, euler: ArrayLike | None = None
+    ) -> FloatArray: ...
+
+
+def workspace_use(geometry: StewartGeometry, poses: ArrayLike) -> dict[str, Any]:
+    """How much of the rig a pose series uses.
+
+    Returns
+    -------
+    dict
+        ``stroke_use``: the largest actuator excursion from its neutral length as a fraction of
+        the travel available in that direction (above 1: outside the stroke);
+        ``stroke_use_p99``: its 99th percentile over time; ``peak_pose``: the largest absolute
+        excursion per DOF ``[x, y, z, roll, pitch, yaw]`` [m, rad]; ``outside_share``: the share
+        of samples with any length outside the stroke.
+    """
+    q = np.asarray(poses, dtype=np.float64)
+    lengths = inverse_kinematics(geometry, q)
+    home = geometry.home_lengths
+    lo, hi = geometry.stroke
+    up = (lengths - home) / (hi - home)
+    down = (home - lengths) / (home - lo)
+    use = np.max(np.maximum(up, down), axis=1)
+    return {
+        "stroke_use": float(use.max()),
+        "stroke_use_p99": float(np.percentile(use, 99)),
+        "peak_pose": [float(v) for v in np.max(np.abs(q), axis=0)],
+        "outside_share": float(np.mean(use > 1.0)),
+    }
+
+
+def evaluate_washout(
+    washout: _RunsSeries,
+    motion: VehicleMotion,
+    geometry: StewartGeometry,
+    thresholds: Thresholds = REID_NAHON_1985,
+    skip_s: float = 0.0,
+) -> dict[str, Any]:
+    """Run ``washout`` over ``motion`` and report perception and workspace metrics.
+
+    Returns a dict with ``perception`` (see :class:`~seacue.vestibular.PerceptionReport`) and
+    ``workspace`` (see :func:`workspace_use`), and the poses under ``poses`` (n, 6).
+    """
+    poses = washout.run(motion.f_body, motion.omega_body, motion.euler)
+    report = perceived_error(motion, PlatformPose(motion.t, poses), thresholds, skip_s=skip_s)
+    keep = motion.t >= motion.t[0] + skip_s
+    return {
+        "perception": report.as_dict(),
+        "workspace": workspace_use(geometry, poses[keep]),
+        "poses": poses,
+    }
