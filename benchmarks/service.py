@@ -59,8 +59,8 @@ import numpy as np
 
 from seacue.cueing import ClassicalWashout
 from seacue.cueing.washfast import compiled_washout
-from seacue.link.codec import Phase
 from seacue.link.native import Fault, Feedback, RigState, encode_feedback
+from seacue.link.session import Phase
 from seacue.platform import StewartGeometry
 from seacue.rigsim.process import MockRigProcess
 from seacue.service.config import ServiceConfig

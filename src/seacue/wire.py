@@ -72,12 +72,14 @@ def check_frame(data: bytes, size: int, magic: bytes) -> None:
         Whose message starts with the reason: ``size``, ``magic`` or ``crc``.
     """
     if len(data) != size:
-        raise ProtocolError(f"size: expected {size} bytes, got {len(data)}")
+        raise ProtocolError(f"size: expected {size} bytes, got {len(data)}", reason="size")
     if data[0:4] != magic:
-        raise ProtocolError(f"magic: expected {magic!r}, got {bytes(data[0:4])!r}")
+        raise ProtocolError(f"magic: expected {magic!r}, got {bytes(data[0:4])!r}", reason="magic")
     (crc,) = _CRC.unpack_from(data, size - CRC_SIZE)
     if zlib.crc32(data[0 : size - CRC_SIZE]) != crc:
-        raise ProtocolError(f"crc: checksum does not match bytes 0..{size - CRC_SIZE - 1}")
+        raise ProtocolError(
+            f"crc: checksum does not match bytes 0..{size - CRC_SIZE - 1}", reason="crc"
+        )
 
 
 def mac16(key: bytes, body: bytes) -> bytes:
@@ -100,12 +102,12 @@ def check_mac_frame(data: bytes, size: int, magic: bytes, key: bytes) -> None:
         Whose message starts with the reason: ``size``, ``magic`` or ``mac``.
     """
     if len(data) != size:
-        raise ProtocolError(f"size: expected {size} bytes, got {len(data)}")
+        raise ProtocolError(f"size: expected {size} bytes, got {len(data)}", reason="size")
     if data[0:4] != magic:
-        raise ProtocolError(f"magic: expected {magic!r}, got {bytes(data[0:4])!r}")
+        raise ProtocolError(f"magic: expected {magic!r}, got {bytes(data[0:4])!r}", reason="magic")
     body = bytes(data[0 : size - MAC_SIZE])
     if not hmac.compare_digest(mac16(key, body), bytes(data[size - MAC_SIZE :])):
-        raise ProtocolError("mac: the message authentication code does not match")
+        raise ProtocolError("mac: the message authentication code does not match", reason="mac")
 
 
 def load_key(path: str | Path, what: str = "key_file") -> bytes:

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from seacue.errors import ProtocolError
-from seacue.link.codec import Phase, RigSession, RigStatus, Setpoint, StatusState
+from seacue.link.codec import RigStatus, Setpoint, StatusState
 from seacue.link.native import (
     Command,
     CommandReceiver,
@@ -25,6 +25,7 @@ from seacue.link.native import (
     encode_feedback,
     seq_newer,
 )
+from seacue.link.session import Phase, RigSession
 from seacue.platform import StewartGeometry
 from seacue.platform.workspace import ActuatorRateLimiter
 from seacue.rigsim.native import MockRig, MockRigParams

@@ -6,9 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from seacue.link.codec import Phase, RigCodec, RigSession, RigStatus, Setpoint, StatusState
+from seacue.link.codec import RigCodec, RigStatus, Setpoint, StatusState
 from seacue.link.moog import MoogCodec, MoogConfig, MoogState
 from seacue.link.native import NativeCodec, RigState
+from seacue.link.session import Phase, RigSession
 from seacue.link.template import TemplateCodec, TemplateConfig
 from seacue.platform import StewartGeometry, inverse_kinematics
 from seacue.rigsim.moog import MoogMockRig

@@ -9,8 +9,9 @@ import time
 import numpy as np
 import pytest
 
-from seacue.link.codec import Phase, RigSession, Setpoint, StatusState
+from seacue.link.codec import Setpoint, StatusState
 from seacue.link.moog import MoogCodec, MoogConfig
+from seacue.link.session import Phase, RigSession
 from seacue.link.template import TemplateCodec, TemplateConfig
 from seacue.link.transport import open_transport
 from seacue.motion import read_columns_csv

@@ -337,8 +337,9 @@ def test_a_second_host_on_an_engaged_rig_sees_that_another_host_commands_it():
     # Two host sessions, each on its own UDP socket, against one mock rig process: A engages
     # and runs; B starts 1 s later. B's commands must not move the rig, and B's statuses
     # must say that another host commands it.
-    from seacue.link.codec import Phase, RigSession, Setpoint
+    from seacue.link.codec import Setpoint
     from seacue.link.native import NativeCodec
+    from seacue.link.session import Phase, RigSession
     from seacue.link.transport import UdpTransport
 
     neutral = Setpoint(np.zeros(6), GEOM.home_lengths.copy())

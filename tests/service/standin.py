@@ -49,7 +49,6 @@ from pathlib import Path
 import numpy as np
 
 from seacue.errors import KinematicsError, ProtocolError
-from seacue.link.codec import reason_of
 from seacue.link.moog import MCW, CommandMode, MoogConfig, decode_frame
 from seacue.link.native import Kind, RigState, decode_command
 from seacue.link.template import TemplateCodec, TemplateConfig, TemplateDecoder
@@ -87,7 +86,7 @@ class Reader:
             try:
                 cmd = decode_command(data)
             except ProtocolError as exc:
-                return [{"kind": "bad", "reason": reason_of(exc)}]
+                return [{"kind": "bad", "reason": exc.reason}]
             return [
                 {
                     "kind": Kind(cmd.kind).name.lower(),
@@ -99,7 +98,7 @@ class Reader:
             try:
                 mcw, values = decode_frame(data)
             except ProtocolError as exc:
-                return [{"kind": "bad", "reason": reason_of(exc)}]
+                return [{"kind": "bad", "reason": exc.reason}]
             rec: dict = {"kind": MCW(mcw).name.lower(), "dof": [float(v) for v in values]}
             if mcw is MCW.LENGTH_MODE:
                 self.moog_mode = CommandMode.LENGTH

@@ -286,8 +286,9 @@ def test_a_rig_that_follows_shows_a_small_following_error():
 
 
 def test_foreign_seq_latches_another_host_fault():
-    from seacue.link.codec import RigSession, RigStatus, Setpoint, StatusState
+    from seacue.link.codec import RigStatus, Setpoint, StatusState
     from seacue.link.native import NativeCodec
+    from seacue.link.session import RigSession
 
     s = RigSession(NativeCodec(GEOM), GEOM, soft_start_s=0.0)
     s.request_engage()
@@ -302,8 +303,9 @@ def test_foreign_seq_latches_another_host_fault():
 
 
 def test_repeated_stroke_rejections_latch_a_fault():
-    from seacue.link.codec import RigSession, RigStatus, Setpoint, StatusState
+    from seacue.link.codec import RigStatus, Setpoint, StatusState
     from seacue.link.native import NativeCodec
+    from seacue.link.session import RigSession
 
     s = RigSession(NativeCodec(GEOM), GEOM, soft_start_s=0.0)
     s.request_engage()

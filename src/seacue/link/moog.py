@@ -53,7 +53,7 @@ import enum
 import math
 import struct
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -70,7 +70,6 @@ from seacue.link.codec import (
     StatusState,
     flag_names,
     float32_within,
-    reason_of,
 )
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import inverse_kinematics
@@ -187,13 +186,15 @@ class MoogIO(enum.IntFlag):
 _FEEDBACK_LENGTHS = 0x80  # bit 7 of the machine-state word: set = actuator-length feedback
 
 
-def _float32_values(values: object, what: str) -> tuple[float, ...]:
+def _float32_values(values: Iterable[Any], what: str) -> tuple[float, ...]:
     try:
-        vals = tuple(float(v) for v in values)  # type: ignore[attr-defined]
+        vals = tuple(float(v) for v in values)
     except (TypeError, ValueError):
-        raise ProtocolError(f"{what} must be six numbers, got {values!r}") from None
+        raise ProtocolError(f"{what} must be six numbers, got {values!r}", reason="shape") from None
     if len(vals) != 6 or not all(math.isfinite(v) and abs(v) < 3.0e38 for v in vals):
-        raise ProtocolError(f"{what} must be six finite float32 values, got {vals}")
+        raise ProtocolError(
+            f"{what} must be six finite float32 values, got {vals}", reason="nonfinite"
+        )
     return vals
 
 
@@ -201,7 +202,7 @@ def encode_frame(mcw: int, values: Sequence[float]) -> bytes:
     """The 32-byte command: ``mcw`` and six values in Moog order (see module docstring)."""
     word = int(mcw)
     if word not in MCW._value2member_map_:
-        raise ProtocolError(f"unknown motion command word {word}")
+        raise ProtocolError(f"unknown motion command word {word}", reason="mcw")
     return _FRAME.pack(word, *_float32_values(values, "Moog command values"), 0)
 
 
@@ -214,14 +215,14 @@ def decode_frame(data: bytes) -> tuple[MCW, tuple[float, ...]]:
         Whose message starts with the reason: ``size``, ``mcw`` or ``nonfinite``.
     """
     if len(data) != COMMAND_SIZE:
-        raise ProtocolError(f"size: expected {COMMAND_SIZE} bytes, got {len(data)}")
+        raise ProtocolError(f"size: expected {COMMAND_SIZE} bytes, got {len(data)}", reason="size")
     word, *vals, _spare = _FRAME.unpack(data)
     try:
         mcw = MCW(word)
     except ValueError:
-        raise ProtocolError(f"mcw: unknown motion command word {word}") from None
+        raise ProtocolError(f"mcw: unknown motion command word {word}", reason="mcw") from None
     if not all(math.isfinite(v) for v in vals):
-        raise ProtocolError(f"nonfinite: values {vals}")
+        raise ProtocolError(f"nonfinite: values {vals}", reason="nonfinite")
     return mcw, tuple(vals)
 
 
@@ -234,7 +235,7 @@ class MoogResponse:
     state: MoogState
     mode: CommandMode | None
     length_feedback: bool
-    values: tuple[float, float, float, float, float, float]
+    values: tuple[float, ...]
 
     @property
     def state_word(self) -> int:
@@ -258,14 +259,14 @@ def decode_response(data: bytes) -> MoogResponse:
         Whose message starts with the reason: ``size``, ``state`` or ``nonfinite``.
     """
     if len(data) != RESPONSE_SIZE:
-        raise ProtocolError(f"size: expected {RESPONSE_SIZE} bytes, got {len(data)}")
+        raise ProtocolError(f"size: expected {RESPONSE_SIZE} bytes, got {len(data)}", reason="size")
     faults, io, word, *vals, _spare = _RESPONSE.unpack(data)
     try:
         state = MoogState(word & 0x0F)
     except ValueError:
-        raise ProtocolError(f"state: unknown machine state {word & 0x0F}") from None
+        raise ProtocolError(f"state: unknown machine state {word & 0x0F}", reason="state") from None
     if not all(math.isfinite(v) for v in vals):
-        raise ProtocolError(f"nonfinite: feedback {vals}")
+        raise ProtocolError(f"nonfinite: feedback {vals}", reason="nonfinite")
     mode_bits = word & 0x60
     mode = None if mode_bits == 0x60 else CommandMode(mode_bits)
     return MoogResponse(
@@ -274,7 +275,7 @@ def decode_response(data: bytes) -> MoogResponse:
         state,
         mode,
         bool(word & _FEEDBACK_LENGTHS),
-        tuple(vals),  # type: ignore[arg-type]
+        tuple(vals),
     )
 
 
@@ -573,7 +574,7 @@ class MoogCodec:
         try:
             resp = decode_response(data)
         except ProtocolError as exc:
-            self.rejected[reason_of(exc)] += 1
+            self.rejected[exc.reason] += 1
             return []
         self.accepted += 1
         pose = lengths = None

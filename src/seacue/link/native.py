@@ -48,9 +48,10 @@ import struct
 import time
 import zlib
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from enum import IntEnum, IntFlag
+from typing import Any
 
 import numpy as np
 
@@ -62,7 +63,6 @@ from seacue.link.codec import (
     StatusState,
     flag_names,
     float32_within,
-    reason_of,
 )
 from seacue.platform.geometry import StewartGeometry
 from seacue.wire import MAC_SIZE, MIN_KEY_BYTES, check_frame, check_mac_frame, mac16, seq_newer
@@ -118,9 +118,11 @@ def _key(key: bytes | None) -> bytes | None:
     if key is None:
         return None
     if not isinstance(key, bytes | bytearray):
-        raise ProtocolError(f"key must be bytes, got {type(key).__name__}")
+        raise ProtocolError(f"key must be bytes, got {type(key).__name__}", reason="key")
     if len(key) < MIN_KEY_BYTES:
-        raise ProtocolError(f"key must have at least {MIN_KEY_BYTES} bytes, got {len(key)}")
+        raise ProtocolError(
+            f"key must have at least {MIN_KEY_BYTES} bytes, got {len(key)}", reason="key"
+        )
     return bytes(key)
 
 
@@ -164,7 +166,7 @@ class Command:
     seq: int
     t_us: int
     kind: Kind
-    lengths: tuple[float, float, float, float, float, float]
+    lengths: tuple[float, ...]
     flags: int = 0
 
 
@@ -177,18 +179,20 @@ class Feedback:
     state: RigState
     faults: Fault
     rejected: int
-    lengths: tuple[float, float, float, float, float, float]
+    lengths: tuple[float, ...]
 
 
-def _finite6(lengths: object, what: str) -> tuple[float, ...]:
+def _finite6(lengths: Iterable[Any], what: str) -> tuple[float, ...]:
     try:
-        vals = tuple(float(v) for v in lengths)  # type: ignore[attr-defined]
+        vals = tuple(float(v) for v in lengths)
     except (TypeError, ValueError):
-        raise ProtocolError(f"{what} must be six numbers, got {lengths!r}") from None
+        raise ProtocolError(
+            f"{what} must be six numbers, got {lengths!r}", reason="shape"
+        ) from None
     if len(vals) != 6:
-        raise ProtocolError(f"{what} must be six numbers, got {len(vals)}")
+        raise ProtocolError(f"{what} must be six numbers, got {len(vals)}", reason="shape")
     if not all(math.isfinite(v) and abs(v) < 3.0e38 for v in vals):
-        raise ProtocolError(f"{what} must be finite float32 values, got {vals}")
+        raise ProtocolError(f"{what} must be finite float32 values, got {vals}", reason="nonfinite")
     return vals
 
 
@@ -199,15 +203,15 @@ def _pack(
     b16: int,
     b17: int,
     u18: int,
-    lengths: object,
+    lengths: Iterable[Any],
     what: str,
     key: bytes | None,
 ) -> bytes:
     vals = _finite6(lengths, what)
     if not 0 <= seq < 2**32:
-        raise ProtocolError(f"seq must be in [0, 2^32), got {seq}")
+        raise ProtocolError(f"seq must be in [0, 2^32), got {seq}", reason="seq")
     if not 0 <= t_us < 2**64:
-        raise ProtocolError(f"t_us must be in [0, 2^64), got {t_us}")
+        raise ProtocolError(f"t_us must be in [0, 2^64), got {t_us}", reason="t_us")
     body = _BODY.pack(magic, seq, t_us, b16, b17, u18, *vals)
     if key is None:
         return body + _CRC.pack(zlib.crc32(body))
@@ -251,18 +255,20 @@ def _unpack(data: bytes, what: str, key: bytes | None) -> tuple:
     if bytes(data[0:4]) == other:
         if keyed:
             raise ProtocolError(
-                f"unkeyed: a v1 frame ({other.decode()}, no MAC) where a key is configured"
+                f"unkeyed: a v1 frame ({other.decode()}, no MAC) where a key is configured",
+                reason="unkeyed",
             )
         raise ProtocolError(
-            f"keyed: a v2 frame ({other.decode()}, with a MAC) where no key is configured"
+            f"keyed: a v2 frame ({other.decode()}, with a MAC) where no key is configured",
+            reason="keyed",
         )
-    if keyed:
-        check_mac_frame(data, MESSAGE_SIZE_V2, _MAGIC[what, True], key)  # type: ignore[arg-type]
+    if key is not None:
+        check_mac_frame(data, MESSAGE_SIZE_V2, _MAGIC[what, True], key)
     else:
         check_frame(data, MESSAGE_SIZE, _MAGIC[what, False])
     fields = _BODY.unpack_from(data, 0)
     if not all(math.isfinite(v) for v in fields[6:12]):
-        raise ProtocolError(f"nonfinite: lengths {fields[6:12]}")
+        raise ProtocolError(f"nonfinite: lengths {fields[6:12]}", reason="nonfinite")
     return fields
 
 
@@ -280,8 +286,8 @@ def decode_command(data: bytes, key: bytes | None = None) -> Command:
     try:
         k = Kind(kind)
     except ValueError:
-        raise ProtocolError(f"kind: unknown command kind {kind}") from None
-    return Command(seq, t_us, k, tuple(lengths), flags)  # type: ignore[arg-type]
+        raise ProtocolError(f"kind: unknown command kind {kind}", reason="kind") from None
+    return Command(seq, t_us, k, tuple(lengths), flags)
 
 
 def decode_feedback(data: bytes, key: bytes | None = None) -> Feedback:
@@ -291,8 +297,8 @@ def decode_feedback(data: bytes, key: bytes | None = None) -> Feedback:
     try:
         st = RigState(state)
     except ValueError:
-        raise ProtocolError(f"state: unknown rig state {state}") from None
-    return Feedback(seq, t_us, st, Fault(faults & 0x0F), rejected, tuple(lengths))  # type: ignore[arg-type]
+        raise ProtocolError(f"state: unknown rig state {state}", reason="state") from None
+    return Feedback(seq, t_us, st, Fault(faults & 0x0F), rejected, tuple(lengths))
 
 
 class CommandReceiver:
@@ -331,7 +337,7 @@ class CommandReceiver:
         try:
             cmd = decode_command(data, self.key)
         except ProtocolError as exc:
-            self.rejected[str(exc).split(":", 1)[0]] += 1
+            self.rejected[exc.reason] += 1
             return None
         if not seq_newer(cmd.seq, self.last_seq):
             self.rejected["stale"] += 1
@@ -433,7 +439,9 @@ class NativeCodec:
         if stroke is not None:
             lo, hi = (float(v) for v in stroke)
             if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
-                raise ProtocolError(f"stroke must satisfy 0 < l_min < l_max, got {stroke}")
+                raise ProtocolError(
+                    f"stroke must satisfy 0 < l_min < l_max, got {stroke}", reason="stroke"
+                )
             stroke = (lo, hi)
         self.stroke = stroke
         self.key = _key(key)
@@ -473,7 +481,7 @@ class NativeCodec:
         else:
             lengths = tuple(sp.lengths.tolist())
         seq = (self.seq + 1) & 0xFFFFFFFF
-        data = encode_command(Command(seq, self.clock_us(), kind, lengths), self.key)  # type: ignore[arg-type]
+        data = encode_command(Command(seq, self.clock_us(), kind, lengths), self.key)
         self.seq = seq
         self._n_sent = min(self._n_sent + 1, 1 << 32)
         self._wire = (data, lengths)
@@ -555,7 +563,7 @@ class NativeCodec:
         try:
             fb = decode_feedback(data, self.key)
         except ProtocolError as exc:
-            self.rejected[reason_of(exc)] += 1
+            self.rejected[exc.reason] += 1
             return []
         if not self._in_order(fb):
             return []
@@ -620,7 +628,7 @@ class NativeStreamDecoder:
     def __init__(self, magic: bytes = COMMAND_MAGIC, key: bytes | None = None) -> None:
         what = "command" if magic in (COMMAND_MAGIC, COMMAND_MAGIC_V2) else "feedback"
         if magic not in (_MAGIC[what, False], _MAGIC[what, True]):
-            raise ProtocolError(f"unknown native magic {magic!r}")
+            raise ProtocolError(f"unknown native magic {magic!r}", reason="magic")
         self.key = _key(key)
         self.magic = _MAGIC[what, self.key is not None]
         self._other = _MAGIC[what, self.key is None]

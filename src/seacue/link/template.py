@@ -99,6 +99,11 @@ def _parse(text: str, what: str, allow_fields: bool) -> tuple[_Literal | _Field,
     return tuple(parts)
 
 
+def _literal_bytes(text: str, what: str) -> bytes:
+    """The bytes of a string without fields (``<0>``..``<255>`` tokens allowed)."""
+    return b"".join(p.data for p in _parse(text, what, False) if isinstance(p, _Literal))
+
+
 def _latin1(s: str, what: str) -> bytes:
     if "<" in s or ">" in s:
         raise ConfigError(f"{what}: unbalanced '<' or '>' in {s!r}")
@@ -187,8 +192,8 @@ class TemplateFormat:
     def __init__(self, config: TemplateConfig) -> None:
         self.config = config
         self.parts = _parse(config.format, "template format", True)
-        self.start = b"".join(p.data for p in _parse(config.start, "template start", False))  # type: ignore[union-attr]
-        self.stop = b"".join(p.data for p in _parse(config.stop, "template stop", False))  # type: ignore[union-attr]
+        self.start = _literal_bytes(config.start, "template start")
+        self.stop = _literal_bytes(config.stop, "template stop")
         axes = [p.axis for p in self.parts if isinstance(p, _Field)]
         if sorted(axes) != list(range(6)):
             raise ConfigError(
@@ -233,7 +238,9 @@ class TemplateFormat:
         """The frame for six integers in ``0 .. 2^bits - 1``."""
         k = [int(v) for v in np.asarray(counts).reshape(6)]
         if any(not (0 <= v <= self.max_value) for v in k):
-            raise ProtocolError(f"template counts must be in 0..{self.max_value}, got {k}")
+            raise ProtocolError(
+                f"template counts must be in 0..{self.max_value}, got {k}", reason="range"
+            )
         out = bytearray()
         for p in self.parts:
             if isinstance(p, _Literal):
@@ -340,15 +347,17 @@ class TemplateDecoder:
         fmt = self.fmt
         while buf:
             if self._resync:
-                # Frame boundaries come from the terminator: skip through the next one.
-                i = buf.find(fmt.trailing)  # type: ignore[arg-type]
+                # Frame boundaries come from the terminator: skip through the next one (a
+                # format without a leading literal has a trailing one).
+                term = fmt.trailing or b""
+                i = buf.find(term)
                 if i < 0:
-                    keep = len(fmt.trailing) - 1  # type: ignore[arg-type]
+                    keep = len(term) - 1
                     self.rejected["sync"] += max(0, len(buf) - keep)
                     del buf[: max(0, len(buf) - keep)]
                     break
-                self.rejected["sync"] += i + len(fmt.trailing)  # type: ignore[arg-type]
-                del buf[: i + len(fmt.trailing)]  # type: ignore[arg-type]
+                self.rejected["sync"] += i + len(term)
+                del buf[: i + len(term)]
                 self._resync = False
                 continue
             status, end, counts = self._match_frame(buf)

@@ -41,7 +41,6 @@ import logging
 import numpy as np
 
 from seacue.errors import KinematicsError, ProtocolError
-from seacue.link.codec import reason_of
 from seacue.link.moog import (
     MCW,
     START_HEAVE_MIN,
@@ -167,7 +166,7 @@ class MoogMockRig(ActuatorSim):
         try:
             mcw, values = decode_frame(data)
         except ProtocolError as exc:
-            self._reject(reason_of(exc), MoogFault.INVALID_FRAME)
+            self._reject(exc.reason, MoogFault.INVALID_FRAME)
             return False
         self.frames += 1
         self._last_valid = now
@@ -297,7 +296,7 @@ class MoogMockRig(ActuatorSim):
             self.state,
             self.mode,
             self.mode is CommandMode.LENGTH,
-            values,  # type: ignore[arg-type]
+            values,
         )
 
     def reply(self, now: float, peer: object = None) -> bytes:

@@ -366,7 +366,7 @@ class MockRig(ActuatorSim):
             state=self.state,
             faults=faults,
             rejected=min(self.rejected, 0xFFFF),
-            lengths=tuple(float(v) for v in self.lengths),  # type: ignore[arg-type]
+            lengths=tuple(float(v) for v in self.lengths),
         )
 
     def summary(self) -> dict[str, object]:

@@ -23,6 +23,7 @@ import signal
 import socket
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -31,16 +32,17 @@ import numpy as np
 from seacue.errors import ConfigError
 from seacue.link.codec import PoseTracker
 from seacue.link.moog import MoogConfig
+from seacue.link.registry import PROTOCOLS, rig_protocol
 from seacue.link.template import TemplateCodec, TemplateConfig
 from seacue.link.transport import SerialTransport, parse_url
 from seacue.platform.geometry import StewartGeometry
+from seacue.rigsim.moog import MoogMockRig
 from seacue.rigsim.native import MockRig, MockRigParams
+from seacue.rigsim.template import TemplateMockRig
 
-__all__ = ["PROTOCOLS", "MockFrontEnd", "TelemetryWriter", "make_mock_rig", "serve"]
+__all__ = ["MOCK_RIGS", "PROTOCOLS", "MockFrontEnd", "TelemetryWriter", "make_mock_rig", "serve"]
 
 log = logging.getLogger(__name__)
-
-PROTOCOLS = ("native", "moog", "template")
 
 
 class MockFrontEnd(Protocol):
@@ -78,11 +80,56 @@ class MockFrontEnd(Protocol):
 
 
 def _check_key(protocol: str, key: bytes | None) -> None:
-    if key is not None and protocol != "native":
+    if key is not None and not rig_protocol(protocol).keyed:
         raise ConfigError(
             f"a key (--key-file) is for the native protocol v2 only; the {protocol} protocol "
             "has no integrity check (run it on a dedicated network or cable)"
         )
+
+
+def _native_rig(
+    geometry: StewartGeometry,
+    params: MockRigParams,
+    now: float,
+    moog: MoogConfig,
+    template: TemplateConfig,
+    key: bytes | None,
+) -> MockFrontEnd:
+    return MockRig(geometry, params, now, key=key)
+
+
+def _moog_rig(
+    geometry: StewartGeometry,
+    params: MockRigParams,
+    now: float,
+    moog: MoogConfig,
+    template: TemplateConfig,
+    key: bytes | None,
+) -> MockFrontEnd:
+    return MoogMockRig(geometry, params, moog, now)
+
+
+def _template_rig(
+    geometry: StewartGeometry,
+    params: MockRigParams,
+    now: float,
+    moog: MoogConfig,
+    template: TemplateConfig,
+    key: bytes | None,
+) -> MockFrontEnd:
+    return TemplateMockRig(geometry, params, TemplateCodec(template, geometry.stroke), now)
+
+
+#: The mock rig of each protocol of :data:`seacue.link.registry.PROTOCOLS`:
+#: ``make(geometry, params, now, moog, template, key)``.
+MOCK_RIGS: dict[
+    str,
+    Callable[
+        [StewartGeometry, MockRigParams, float, MoogConfig, TemplateConfig, bytes | None],
+        MockFrontEnd,
+    ],
+] = {"native": _native_rig, "moog": _moog_rig, "template": _template_rig}
+assert tuple(MOCK_RIGS) == PROTOCOLS  # a mock rig for every protocol, in the same order
 
 
 def make_mock_rig(
@@ -96,19 +143,10 @@ def make_mock_rig(
 ) -> MockFrontEnd:
     """The mock rig for ``protocol`` (``native``, ``moog`` or ``template``); ``key`` (native
     only) makes the native rig speak v2."""
+    rig_protocol(protocol)  # ConfigError for an unknown name
     _check_key(protocol, key)
-    if protocol == "native":
-        return MockRig(geometry, params, now, key=key)
-    if protocol == "moog":
-        from seacue.rigsim.moog import MoogMockRig
-
-        return MoogMockRig(geometry, params, moog or MoogConfig(), now)
-    if protocol == "template":
-        from seacue.rigsim.template import TemplateMockRig
-
-        codec = TemplateCodec(template or TemplateConfig(), geometry.stroke)
-        return TemplateMockRig(geometry, params, codec, now)
-    raise ConfigError(f"unknown protocol {protocol!r}; valid: {', '.join(PROTOCOLS)}")
+    make = MOCK_RIGS[protocol]
+    return make(geometry, params, now, moog or MoogConfig(), template or TemplateConfig(), key)
 
 
 class TelemetryWriter:
@@ -280,10 +318,9 @@ def serve(
         The rig's summary plus ``host``, ``port`` (or ``serial``), ``datagrams`` (inputs
         received) and, with telemetry, ``telemetry_rows``.
     """
-    if protocol not in PROTOCOLS:
-        raise ConfigError(f"unknown protocol {protocol!r}; valid: {', '.join(PROTOCOLS)}")
-    if protocol == "moog" and serial_url is not None:
-        raise ConfigError("the Moog 6DOF2000E interface is Ethernet (UDP) only; drop --serial")
+    spec = rig_protocol(protocol)
+    if not spec.serial and serial_url is not None:
+        raise ConfigError(f"the {spec.summary} is Ethernet (UDP) only; drop --serial")
     _check_key(protocol, key)
     link: _UdpLink | _SerialLink = _SerialLink(serial_url) if serial_url else _UdpLink(host, port)
     stream = serial_url is not None

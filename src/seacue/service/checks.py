@@ -461,7 +461,7 @@ def _template_range(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Findi
 
 
 def _ramp_speed() -> float:
-    from seacue.link.codec import RigSession
+    from seacue.link.session import RigSession
 
     return float(RigSession.__dataclass_fields__["ramp_speed"].default)
 

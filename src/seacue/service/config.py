@@ -21,6 +21,7 @@ from seacue.cueing.classical import ClassicalParams
 from seacue.cueing.presets import classical_params_from_table
 from seacue.errors import ConfigError, SeacueError
 from seacue.link.moog import MoogConfig
+from seacue.link.registry import PROTOCOLS
 from seacue.link.template import TemplateConfig
 from seacue.link.transport import parse_url
 from seacue.platform.geometry import StewartGeometry
@@ -54,7 +55,6 @@ TABLES = (
     "telemetry",
 )
 SOURCE_KINDS = ("ship", "udp", "replay")
-PROTOCOLS = ("native", "moog", "template")
 
 
 @dataclass(frozen=True)

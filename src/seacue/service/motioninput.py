@@ -67,7 +67,6 @@ __all__ = [
     "decode_motion",
     "encode_json_motion",
     "encode_motion",
-    "reason_of",
 ]
 
 
@@ -85,11 +84,6 @@ JSON_MAX_CONTAINERS = 8
 JSON_MAX_DIGITS = 20
 #: Largest JSON time stamp [s] (about 31 700 years: ``t * 1e6`` fits an unsigned 64-bit int).
 JSON_T_MAX_S = 1e12
-
-
-def reason_of(exc: BaseException) -> str:
-    """The reason word of a :class:`ProtocolError` (its message up to the first ``:``)."""
-    return str(exc).split(":", 1)[0]
 
 
 @dataclass(frozen=True)
@@ -322,7 +316,7 @@ class MotionInputReceiver:
         try:
             msg = self.decode(data)
         except ProtocolError as exc:
-            self.reject(reason_of(exc), str(exc))
+            self.reject(exc.reason, str(exc))
             return None
         return self.admit(msg, now)
 
@@ -359,7 +353,7 @@ class MotionInputReceiver:
             t_ref = t_s if t_s is not None else now
             why = self.plausible.check(0.0 if t_ref is None else t_ref, msg.f, msg.omega, msg.euler)
             if why is not None:
-                self.reject(reason_of(why), why)
+                self.reject(why.reason, why)
                 return None
         if msg.seq is not None:
             self._last_seq = msg.seq

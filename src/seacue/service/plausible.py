@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["MIN_RATE_DT_S", "PlausibilityCheck"]
+__all__ = ["MIN_RATE_DT_S", "Implausible", "PlausibilityCheck"]
 
 #: Shortest time over which a rate of change is computed [s] (the period of a 100 Hz sender).
 MIN_RATE_DT_S = 0.01
@@ -41,6 +41,19 @@ MIN_RATE_DT_S = 0.01
 _F = ("f_x", "f_y", "f_z")
 _W = ("omega_x", "omega_y", "omega_z")
 _E = ("roll", "pitch")
+
+
+class Implausible(str):
+    """The message of a rejected sample (a ``str``), with its reason word in ``reason``
+    (``f_range``, ``omega_range``, ``attitude_range``, ``f_rate`` or ``omega_rate``); the
+    message starts with the reason and a colon."""
+
+    reason: str
+
+    def __new__(cls, reason: str, detail: str) -> Implausible:
+        self = super().__new__(cls, f"{reason}: {detail}")
+        self.reason = reason
+        return self
 
 
 def _floats(values: ArrayLike) -> list[float]:
@@ -64,9 +77,9 @@ class PlausibilityCheck:
     Notes
     -----
     :meth:`check` returns None for a plausible sample (which becomes the reference for the
-    rates) or a message whose first word, before ``:``, is the reason: ``f_range``,
-    ``omega_range``, ``attitude_range``, ``f_rate`` or ``omega_rate`` (the convention of
-    :class:`~seacue.errors.ProtocolError`).
+    rates) or an :class:`Implausible` message, whose ``reason`` is ``f_range``,
+    ``omega_range``, ``attitude_range``, ``f_rate`` or ``omega_rate`` (the message starts with
+    it, as a :class:`~seacue.errors.ProtocolError`'s does).
     """
 
     def __init__(self, settings: Any) -> None:
@@ -82,11 +95,11 @@ class PlausibilityCheck:
         """Forget the reference sample (after a source was forgotten or restarted)."""
         self._last = None
 
-    def ranges(self, f: ArrayLike, omega: ArrayLike, euler: ArrayLike) -> str | None:
+    def ranges(self, f: ArrayLike, omega: ArrayLike, euler: ArrayLike) -> Implausible | None:
         """The range check alone: None or the reason message (see the class notes)."""
         return self._ranges(_floats(f), _floats(omega), _floats(euler))
 
-    def _ranges(self, f: list[float], w: list[float], e: list[float]) -> str | None:
+    def _ranges(self, f: list[float], w: list[float], e: list[float]) -> Implausible | None:
         # Scalar code: it runs on every sample of the real-time path, on nine values.
         fm, wm, am = self.f_max, self.w_max, self.att_max
         if (
@@ -108,19 +121,20 @@ class PlausibilityCheck:
         ):
             for name, v in zip(names, vals, strict=False):
                 if not abs(v) <= lim:
-                    return (
-                        f"{reason}: source.plausible.{key} = {getattr(s, key):g} exceeded: "
-                        f"{name} = {v:.6g}"
+                    return Implausible(
+                        reason,
+                        f"source.plausible.{key} = {getattr(s, key):g} exceeded: {name} = {v:.6g}",
                     )
         for name, v in zip(_E, e[0:2], strict=True):
             if not abs(v) <= am:
-                return (
-                    f"attitude_range: source.plausible.roll_pitch_max_deg = "
-                    f"{s.roll_pitch_max_deg:g} exceeded: {name} = {math.degrees(v):.6g} deg"
+                return Implausible(
+                    "attitude_range",
+                    f"source.plausible.roll_pitch_max_deg = {s.roll_pitch_max_deg:g} exceeded: "
+                    f"{name} = {math.degrees(v):.6g} deg",
                 )
-        return f"attitude_range: yaw = {e[2]} is not finite"
+        return Implausible("attitude_range", f"yaw = {e[2]} is not finite")
 
-    def _rates(self, t: float, f: list[float], w: list[float]) -> str | None:
+    def _rates(self, t: float, f: list[float], w: list[float]) -> Implausible | None:
         if self._last is None:
             return None
         t0, f0, w0 = self._last
@@ -133,20 +147,23 @@ class PlausibilityCheck:
             d = [abs(x - y) for x, y in zip(a, b, strict=True)]
             i = max(range(3), key=d.__getitem__)
             if not d[i] <= lim * dt:
-                return (
-                    f"{reason}: source.plausible.{key} = {getattr(s, key):g} exceeded: "
-                    f"{names[i]} changed by {d[i]:.6g} in {t - t0:.6g} s"
+                return Implausible(
+                    reason,
+                    f"source.plausible.{key} = {getattr(s, key):g} exceeded: "
+                    f"{names[i]} changed by {d[i]:.6g} in {t - t0:.6g} s",
                 )
         return None
 
-    def check(self, t: float, f: ArrayLike, omega: ArrayLike, euler: ArrayLike) -> str | None:
+    def check(
+        self, t: float, f: ArrayLike, omega: ArrayLike, euler: ArrayLike
+    ) -> Implausible | None:
         """Check one sample at time ``t`` [s] (its time stamp, or its arrival time).
 
         Returns
         -------
-        str or None
+        Implausible or None
             None if plausible (the sample is then the reference for the next rates), else
-            the reason message; a rejected sample leaves the reference unchanged.
+            the message with its ``reason``; a rejected sample leaves the reference unchanged.
         """
         fl, wl = _floats(f), _floats(omega)
         why = self._ranges(fl, wl, _floats(euler))

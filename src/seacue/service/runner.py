@@ -64,7 +64,8 @@ from seacue.arrays import FloatArray
 from seacue.cueing.classical import ClassicalWashout
 from seacue.cueing.washfast import CompiledWashout, compiled_washout
 from seacue.errors import ConfigError, KinematicsError
-from seacue.link.codec import Phase, RigCodec, RigSession, RigStatus, Setpoint, StatusState
+from seacue.link.codec import RigCodec, RigStatus, Setpoint, StatusState
+from seacue.link.session import Phase, RigSession
 from seacue.link.transport import RigTransport, open_transport
 from seacue.platform.gate import FollowingMonitor, MotionGate
 from seacue.platform.geometry import StewartGeometry
@@ -93,23 +94,12 @@ class ExitCode:
 
 
 def make_codec(cfg: ServiceConfig) -> RigCodec:
-    """The codec of ``cfg.link.protocol``."""
-    g = cfg.geometry
-    if cfg.link.protocol == "native":
-        from seacue.link.native import NativeCodec
+    """The codec of ``cfg.link.protocol`` (:func:`seacue.link.registry.open_codec`)."""
+    from seacue.link.registry import open_codec, rig_protocol
 
-        # No geometry: forward kinematics of every feedback would cost ~50 us per tick; the
-        # stroke still guards every command on the wire.
-        return NativeCodec(None, stroke=g.stroke, **_native_key(cfg))
-    if cfg.link.protocol == "moog":
-        from seacue.link.moog import MoogCodec
-
-        return MoogCodec(cfg.moog, g)
-    if cfg.link.protocol == "template":
-        from seacue.link.template import TemplateCodec
-
-        return TemplateCodec(cfg.template, g.stroke, geometry=g)
-    raise ConfigError(f"link.protocol: unknown protocol {cfg.link.protocol!r}")
+    spec = rig_protocol(cfg.link.protocol, "link.protocol")
+    key = _native_key(cfg).get("key") if spec.keyed else None
+    return open_codec(spec.name, cfg.geometry, moog=cfg.moog, template=cfg.template, key=key)
 
 
 def _native_key(cfg: ServiceConfig) -> dict[str, Any]:

@@ -32,7 +32,7 @@ import numpy as np
 from seacue.arrays import FloatArray
 from seacue.errors import ConfigError, MotionDataError, ProtocolError, SeacueError
 from seacue.motion import VehicleMotion
-from seacue.service.motioninput import JSON_MAX_BYTES, MotionInputReceiver, reason_of
+from seacue.service.motioninput import JSON_MAX_BYTES, MotionInputReceiver
 from seacue.service.plausible import PlausibilityCheck
 from seacue.service.resample import Resampler
 
@@ -166,7 +166,7 @@ class ShipSource(_Status):
         self._last_heard = now
         why = self.plausible.check(self.sim.t, f, w, e)
         if why is not None:
-            reason = reason_of(why)
+            reason = why.reason
             self.rejected[reason] += 1
             self._warn(reason, why)
             return None
@@ -365,7 +365,7 @@ class UdpSource(_Status):
             try:
                 decoded.append((rx.decode(data), addr))
             except ProtocolError as exc:
-                rx.reject(reason_of(exc), str(exc))
+                rx.reject(exc.reason, str(exc))
         if k:
             rx.rejected["budget"] += k
             rx.messages.setdefault(

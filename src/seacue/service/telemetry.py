@@ -56,7 +56,8 @@ from numpy.typing import NDArray
 
 from seacue.arrays import FloatArray
 from seacue.errors import ConfigError, SeacueError
-from seacue.link.codec import Phase, StatusState
+from seacue.link.codec import StatusState
+from seacue.link.session import Phase
 
 __all__ = [
     "COLUMNS",
