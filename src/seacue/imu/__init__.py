@@ -16,7 +16,7 @@ __all__ = ["FORMATS", "ImuLog", "Mounting", "imu_info", "read_imu_log", "to_vehi
 
 _WHERE = {
     "FORMATS": "seacue.imu.readers",
-    "ImuLog": "seacue.imu.readers",
+    "ImuLog": "seacue.imu.log",
     "imu_info": "seacue.imu.readers",
     "read_imu_log": "seacue.imu.readers",
     "Mounting": "seacue.imu.motion",

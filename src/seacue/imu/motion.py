@@ -33,7 +33,7 @@ from seacue.frames import (
     wrap_angle,
 )
 from seacue.frames import specific_force as _specific_force
-from seacue.imu.readers import ImuLog
+from seacue.imu.log import ImuLog
 from seacue.motion import VehicleMotion
 
 __all__ = [

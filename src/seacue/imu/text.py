@@ -8,7 +8,7 @@ from __future__ import annotations
 import csv
 import math
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime, timedelta
 from pathlib import Path
@@ -17,14 +17,12 @@ import numpy as np
 
 from seacue.arrays import FloatArray
 from seacue.errors import MotionDataError
-from seacue.frames import G, euler_from_matrix
-from seacue.imu.readers import ImuLog
+from seacue.frames import G
+from seacue.imu.log import ImuLog, check_rate, euler_from_quat
 from seacue.motion import VehicleMotion, read_columns_csv
 
 __all__ = [
     "TextTable",
-    "check_rate",
-    "euler_from_quat",
     "parse_clock",
     "read_canboat_csv",
     "read_phyphox",
@@ -159,7 +157,7 @@ class TextTable:
 def read_table(
     path: str | Path,
     comment: Sequence[str] = ("#",),
-    is_header: object = None,
+    is_header: Callable[[list[str]], bool] | None = None,
     delimiter: str | None = None,
 ) -> TextTable:
     """Read a delimited text file with a header row.
@@ -193,7 +191,7 @@ def read_table(
             continue
         d = delim or ("\t" if "\t" in ln else ";" if ";" in ln else ",")
         cells = [c.strip().strip('"').strip() for c in next(csv.reader([ln], delimiter=d))]
-        if is_header is not None and not is_header(cells):  # type: ignore[operator]
+        if is_header is not None and not is_header(cells):
             preamble.append(ln.strip())
             continue
         names, delim = cells, d
@@ -263,27 +261,6 @@ def parse_clock(table: TextTable, j: int) -> tuple[FloatArray, datetime | None]:
         back = np.diff(out) < -43200.0
         out += 86400.0 * np.concatenate([[0], np.cumsum(back)])
     return out, (first if has_date else None)
-
-
-def euler_from_quat(q: FloatArray) -> FloatArray:
-    """Euler ZYX ``(roll, pitch, yaw)`` [rad] of unit quaternions ``(w, x, y, z)``, (n, 4).
-
-    Rows are normalised first; NaN rows give NaN.
-    """
-    q = np.asarray(q, dtype=np.float64)
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    w, x, y, z = (q[..., i] for i in range(4))
-    r = np.empty((*q.shape[:-1], 3, 3))
-    r[..., 0, 0] = 1 - 2 * (y * y + z * z)
-    r[..., 0, 1] = 2 * (x * y - w * z)
-    r[..., 0, 2] = 2 * (x * z + w * y)
-    r[..., 1, 0] = 2 * (x * y + w * z)
-    r[..., 1, 1] = 1 - 2 * (x * x + z * z)
-    r[..., 1, 2] = 2 * (y * z - w * x)
-    r[..., 2, 0] = 2 * (x * z - w * y)
-    r[..., 2, 1] = 2 * (y * z + w * x)
-    r[..., 2, 2] = 1 - 2 * (x * x + y * y)
-    return euler_from_matrix(r)
 
 
 def _vector(table: TextTable, bases: Sequence[Sequence[str]], kind: str) -> FloatArray | None:
@@ -399,14 +376,14 @@ def read_xsens(path: str | Path, rate_hz: float | None = None) -> ImuLog:
     extra = {}
     jq = [table.find(f"Quat_q{k}") for k in range(4)]
     if all(j is not None for j in jq):
-        extra["quat"] = np.column_stack([table.floats(j) for j in jq])  # type: ignore[arg-type]
+        extra["quat"] = np.column_stack([table.floats(j) for j in jq if j is not None])
+    euler = _nan3(n)
     if j_roll is not None:
         rpy = _vector(table, [["Roll"], ["Pitch"], ["Yaw"]], "angle")
-        euler = rpy if table.unit(j_roll) else rpy * _DEG  # type: ignore[operator]
+        if rpy is not None:  # (always: its first column, Roll, is there)
+            euler = rpy if table.unit(j_roll) else rpy * _DEG
     elif "quat" in extra:
         euler = euler_from_quat(extra["quat"])
-    else:
-        euler = _nan3(n)
     return ImuLog(
         t,
         acc if acc is not None else _nan3(n),
@@ -419,13 +396,6 @@ def read_xsens(path: str | Path, rate_hz: float | None = None) -> ImuLog:
         extra=extra,
         stats=stats,
     )
-
-
-def check_rate(rate: float, path: str | Path) -> float:
-    """``rate`` [Hz] as a float; raises :class:`MotionDataError` unless finite and > 0."""
-    if not (isinstance(rate, int | float) and math.isfinite(rate) and rate > 0.0):
-        raise MotionDataError(f"{path}: rate_hz must be a positive number, got {rate!r}")
-    return float(rate)
 
 
 # --- the vessel captures and seacue's own CSV -------------------------------------------------

@@ -20,8 +20,7 @@ from typing import Any
 import numpy as np
 
 from seacue.errors import MotionDataError
-from seacue.imu.readers import ImuLog, MissingDependencyError
-from seacue.imu.text import euler_from_quat
+from seacue.imu.log import ImuLog, MissingDependencyError, euler_from_quat
 
 __all__ = ["read_ulog"]
 

@@ -39,15 +39,8 @@ from numpy.typing import NDArray
 from seacue.arrays import FloatArray
 from seacue.errors import MotionDataError
 from seacue.frames import G
-from seacue.imu.readers import ImuLog
-from seacue.imu.text import (
-    TextTable,
-    check_rate,
-    euler_from_quat,
-    parse_clock,
-    read_table,
-    unit_scale,
-)
+from seacue.imu.log import ImuLog, check_rate, euler_from_quat
+from seacue.imu.text import TextTable, parse_clock, read_table, unit_scale
 
 __all__ = [
     "FRAME_IDS",
@@ -250,7 +243,7 @@ def witmotion_samples(scan: FrameScan, rate_hz: float | None = None, source: str
         extra["temperature"] = temp
     if not (scan.ids == 0x53).any() and "quat" in extra:
         euler = euler_from_quat(extra["quat"])
-    stats: dict[str, object] = scan.counts()
+    stats: dict[str, object] = dict(scan.counts())
     t, first, bad_time, stamps = _time_frames(scan, rows, n, where)
     stats["bad_time_frames"] = bad_time
     timed = np.flatnonzero(np.isfinite(t))
