@@ -37,7 +37,7 @@ import numpy as np
 from seacue.frames import rot_x, rot_y, rot_z
 from seacue.link.codec import Setpoint
 from seacue.link.moog import MoogCodec
-from seacue.link.native import NativeCodec
+from seacue.link.nativecodec import NativeCodec
 from seacue.link.template import TemplateCodec, TemplateConfig
 from seacue.platform import (
     ActuatorRateLimiter,

@@ -38,7 +38,8 @@ def _imports():
 
     from seacue.errors import ProtocolError
     from seacue.link.moog import MoogCodec, MoogConfig
-    from seacue.link.native import Fault, Feedback, NativeCodec, RigState, encode_feedback
+    from seacue.link.native import Fault, Feedback, RigState, encode_feedback
+    from seacue.link.nativecodec import NativeCodec
     from seacue.platform import StewartGeometry
     from seacue.service.config import PlausibleSettings
     from seacue.service.motioninput import (

@@ -25,13 +25,13 @@ from seacue.link.native import (
     CommandReceiver,
     Feedback,
     Kind,
-    NativeCodec,
     RigState,
     decode_command,
     decode_feedback,
     encode_command,
     encode_feedback,
 )
+from seacue.link.nativecodec import NativeCodec
 from seacue.link.template import TemplateCodec, TemplateConfig, TemplateDecoder
 from seacue.platform import StewartGeometry
 from seacue.rigsim.moog import MoogMockRig

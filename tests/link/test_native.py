@@ -17,7 +17,6 @@ from seacue.link.native import (
     Fault,
     Feedback,
     Kind,
-    NativeCodec,
     RigState,
     decode_command,
     decode_feedback,
@@ -25,6 +24,7 @@ from seacue.link.native import (
     encode_feedback,
     seq_newer,
 )
+from seacue.link.nativecodec import NativeCodec
 from seacue.link.session import Phase, RigSession
 from seacue.platform import StewartGeometry
 from seacue.platform.workspace import ActuatorRateLimiter
@@ -178,7 +178,7 @@ def test_feedback_ordering_duplicates_reordering_and_rig_restart(caplog):
     assert c.rejected["stale"] == 2
     # 1 s or less back is a reordering; more is a rig that restarted (its clock near 0).
     assert c.decode(_fb(3_599_000_000, 101)) == []
-    with caplog.at_level("WARNING", logger="seacue.link.native"):
+    with caplog.at_level("WARNING", logger="seacue.link.nativecodec"):
         got = [len(c.decode(_fb(t, 1, RigState.PARKED))) for t in (1000, 20000, 40000)]
     assert got == [1, 1, 1] and c.restarts == 1
     assert "the rig restarted" in caplog.text
@@ -350,7 +350,7 @@ def test_foreign_seq_after_ours_was_applied(caplog):
     assert not _fbs(c, 300, c.seq, RigState.PARKED).foreign  # ours applied
     # From then on, any seq we did not send is another host's (even on a parked rig).
     other = (c.seq + 2**30) & 0xFFFFFFFF
-    with caplog.at_level("WARNING", logger="seacue.link.native"):
+    with caplog.at_level("WARNING", logger="seacue.link.nativecodec"):
         assert _fbs(c, 400, other, RigState.PARKED).foreign
     assert "another host commands the rig" in caplog.text
     assert not _fbs(c, 500, c.seq).foreign and c.foreign == 1

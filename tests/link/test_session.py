@@ -8,7 +8,8 @@ import pytest
 
 from seacue.link.codec import RigCodec, RigStatus, Setpoint, StatusState
 from seacue.link.moog import MoogCodec, MoogConfig, MoogState
-from seacue.link.native import NativeCodec, RigState
+from seacue.link.native import RigState
+from seacue.link.nativecodec import NativeCodec
 from seacue.link.session import Phase, RigSession
 from seacue.link.template import TemplateCodec, TemplateConfig
 from seacue.platform import StewartGeometry, inverse_kinematics

@@ -119,7 +119,8 @@ def test_following_monitor_forgets_a_short_excursion():
 
 def test_native_wire_values_are_what_the_rig_unpacks():
     from seacue.link.codec import Setpoint
-    from seacue.link.native import NativeCodec, decode_command
+    from seacue.link.native import decode_command
+    from seacue.link.nativecodec import NativeCodec
 
     codec = NativeCodec(GEOM)
     lengths = HOME + np.array([1e-9, 2e-8, 3e-7, 0.0, -1e-9, 0.01])

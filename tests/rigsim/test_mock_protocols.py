@@ -149,7 +149,7 @@ def test_keyed_native_session_against_mock_rig_process(tmp_path):
     # seacue mock-rig --key-file: the rig speaks v2 only. A host with the key engages, runs
     # and parks over a real UDP link; a host without it (v1) is refused and cannot read the
     # rig's answers.
-    from seacue.link.native import NativeCodec
+    from seacue.link.nativecodec import NativeCodec
     from seacue.wire import load_key
 
     key_file = tmp_path / "rig.key"

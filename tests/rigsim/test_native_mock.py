@@ -338,7 +338,7 @@ def test_a_second_host_on_an_engaged_rig_sees_that_another_host_commands_it():
     # and runs; B starts 1 s later. B's commands must not move the rig, and B's statuses
     # must say that another host commands it.
     from seacue.link.codec import Setpoint
-    from seacue.link.native import NativeCodec
+    from seacue.link.nativecodec import NativeCodec
     from seacue.link.session import Phase, RigSession
     from seacue.link.transport import UdpTransport
 
@@ -386,7 +386,7 @@ def test_a_second_host_on_an_engaged_rig_sees_that_another_host_commands_it():
 def test_binding_to_the_engaging_host_and_release_after_a_second_parked():
     # Two NativeCodecs (two hosts, "A" and "B") against one MockRig, in simulated time.
     from seacue.link.codec import Setpoint
-    from seacue.link.native import NativeCodec
+    from seacue.link.nativecodec import NativeCodec
 
     rig = MockRig(GEOM, MockRigParams(timeout_s=0.2, ramp_speed=1.0), 0.0)
     codecs = {"A": NativeCodec(GEOM), "B": NativeCodec(GEOM)}

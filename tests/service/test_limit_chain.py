@@ -287,7 +287,7 @@ def test_a_rig_that_follows_shows_a_small_following_error():
 
 def test_foreign_seq_latches_another_host_fault():
     from seacue.link.codec import RigStatus, Setpoint, StatusState
-    from seacue.link.native import NativeCodec
+    from seacue.link.nativecodec import NativeCodec
     from seacue.link.session import RigSession
 
     s = RigSession(NativeCodec(GEOM), GEOM, soft_start_s=0.0)
@@ -304,7 +304,7 @@ def test_foreign_seq_latches_another_host_fault():
 
 def test_repeated_stroke_rejections_latch_a_fault():
     from seacue.link.codec import RigStatus, Setpoint, StatusState
-    from seacue.link.native import NativeCodec
+    from seacue.link.nativecodec import NativeCodec
     from seacue.link.session import RigSession
 
     s = RigSession(NativeCodec(GEOM), GEOM, soft_start_s=0.0)

@@ -1,10 +1,10 @@
-"""One small interface for every rig protocol, and the host-side engage / run / park sequence.
+"""One small interface for every rig protocol: setpoints in, bytes out; bytes in, statuses out.
 
 The service talks to any rig the same way. Each tick it has a :class:`Setpoint` (the limited
 pose and its actuator lengths); a :class:`RigCodec` turns it into the bytes of that rig's
 protocol, and turns whatever the rig sends back into :class:`RigStatus` objects. The codecs:
 
-- :class:`seacue.link.native.NativeCodec`: seacue's native protocol v1 (lengths, with
+- :class:`seacue.link.nativecodec.NativeCodec`: seacue's native protocol v1 (lengths, with
   sequence numbers and CRC; feedback with state, faults and measured lengths).
 - :class:`seacue.link.moog.MoogCodec`: the Moog 6DOF2000E Ethernet interface, in DOF mode
   (pose) or actuator-length mode; feedback with machine state, latched faults and measured

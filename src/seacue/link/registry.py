@@ -14,11 +14,19 @@ from dataclasses import dataclass
 from seacue.errors import ConfigError
 from seacue.link.codec import RigCodec
 from seacue.link.moog import MoogCodec, MoogConfig
-from seacue.link.native import NativeCodec
+from seacue.link.native import FEEDBACK_MAGIC, NativeStreamDecoder
+from seacue.link.nativecodec import NativeCodec
 from seacue.link.template import TemplateCodec, TemplateConfig
 from seacue.platform.geometry import StewartGeometry
 
-__all__ = ["PROTOCOLS", "REGISTRY", "RigProtocol", "open_codec", "rig_protocol"]
+__all__ = [
+    "PROTOCOLS",
+    "REGISTRY",
+    "RigProtocol",
+    "open_codec",
+    "open_feedback_framer",
+    "rig_protocol",
+]
 
 
 @dataclass(frozen=True)
@@ -38,6 +46,9 @@ class RigProtocol:
     opener : callable
         ``opener(geometry, moog, template, key, pose_feedback) -> RigCodec``
         (see :func:`open_codec`).
+    framer : callable or None
+        ``framer(key)``: the splitter of the rig's feedback on a byte stream (a serial line);
+        None where the protocol has no feedback or no serial link.
     """
 
     name: str
@@ -45,6 +56,7 @@ class RigProtocol:
     keyed: bool
     serial: bool
     opener: Callable[[StewartGeometry, MoogConfig, TemplateConfig, bytes | None, bool], RigCodec]
+    framer: Callable[[bytes | None], NativeStreamDecoder] | None = None
 
 
 def _native(
@@ -79,6 +91,10 @@ def _template(
     return TemplateCodec(template, geometry.stroke, geometry=geometry)
 
 
+def _native_framer(key: bytes | None) -> NativeStreamDecoder:
+    return NativeStreamDecoder(FEEDBACK_MAGIC, key)
+
+
 #: The protocols, by name, in the order help texts list them.
 REGISTRY: dict[str, RigProtocol] = {
     p.name: p
@@ -86,12 +102,19 @@ REGISTRY: dict[str, RigProtocol] = {
         RigProtocol(
             "native",
             "seacue native v1 (CRC-32) or v2 (HMAC-SHA256 with a key)",
-            True,
-            True,
-            _native,
+            keyed=True,
+            serial=True,
+            opener=_native,
+            framer=_native_framer,
         ),
-        RigProtocol("moog", "Moog 6DOF2000E interface", False, False, _moog),
-        RigProtocol("template", "user-defined frames, no feedback", False, True, _template),
+        RigProtocol("moog", "Moog 6DOF2000E interface", keyed=False, serial=False, opener=_moog),
+        RigProtocol(
+            "template",
+            "user-defined frames, no feedback",
+            keyed=False,
+            serial=True,
+            opener=_template,
+        ),
     )
 }
 
@@ -151,3 +174,13 @@ def open_codec(
     return spec.opener(
         geometry, moog or MoogConfig(), template or TemplateConfig(), key, pose_feedback
     )
+
+
+def open_feedback_framer(protocol: str, key: bytes | None = None) -> NativeStreamDecoder | None:
+    """The splitter of ``protocol``'s feedback when it arrives as a byte stream (a serial line),
+    or None where the protocol needs none (no feedback, or UDP only).
+
+    ``key`` is the shared key of a keyed protocol, as for :func:`open_codec`.
+    """
+    framer = rig_protocol(protocol).framer
+    return None if framer is None else framer(key)

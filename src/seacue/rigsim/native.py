@@ -26,7 +26,7 @@ address and port, ``peer``): from then on the rig applies commands only from tha
 it has been PARKED for :data:`SEQ_FORGET_PARKED_S` again. A datagram from any other sender is
 rejected unread (counted ``foreign_host``) and answered with a feedback message that carries
 the bound host's applied ``seq`` and fault bit 8, so that a second host sees that it does not
-command the rig (:class:`~seacue.link.native.NativeCodec` marks such a status
+command the rig (:class:`~seacue.link.nativecodec.NativeCodec` marks such a status
 ``foreign``); unsolicited feedback goes to the bound host only. A stranger's datagrams never
 refresh the watchdog and never set bit 8 in the bound host's feedback (the ``rejected`` count
 there includes them).
