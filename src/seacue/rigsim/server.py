@@ -10,6 +10,9 @@ if it is: each mock rig obeys only the host that engaged it until it has been at
 second; see :mod:`seacue.rigsim.native`). SIGINT or SIGTERM parks the rig (ramping at
 ``ramp_speed``) and returns; while it parks, datagrams are still answered (the rig's state,
 PARKING) but not applied.
+
+:data:`MOCK_RIGS` holds the mock rig of each protocol, keyed by the names of
+:data:`seacue.link.registry.PROTOCOLS`; :func:`make_mock_rig` builds one by name.
 """
 
 from __future__ import annotations
