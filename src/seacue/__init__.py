@@ -1,13 +1,19 @@
 """seacue: motion-platform washout and cueing for ship simulators.
 
-The package is split into the four components of the design:
+The packages form layers, each importing only from those before it (docs/architecture.md):
 
-- :mod:`seacue.ship`: ocean waves and ship motion (the source of the cue),
-- :mod:`seacue.vestibular`: human otolith and semicircular-canal models,
-- :mod:`seacue.cueing`: washout algorithms that turn vehicle motion into a platform pose,
-- :mod:`seacue.platform`: Stewart-platform kinematics, rig protocols, transports and a mock rig,
+- core: :mod:`seacue.frames`, :mod:`seacue.motion`, :mod:`seacue.filters`, :mod:`seacue.wire`,
+  :mod:`seacue.compiled` (formulas written once, compiled to C), errors and config helpers;
+- models: :mod:`seacue.ship` (ocean waves and ship motion, the source of the cue),
+  :mod:`seacue.vestibular` (otolith and semicircular-canal models), :mod:`seacue.cueing`
+  (washouts: vehicle motion in, platform pose out), :mod:`seacue.platform` (the mechanism:
+  Stewart geometry, kinematics, workspace, the limit chain);
+- :mod:`seacue.link`: rig protocols, the rig session and transports;
+- :mod:`seacue.rigsim` (mock rigs) and :mod:`seacue.imu` (IMU log readers);
+- :mod:`seacue.service`: the real-time loop;
+- :mod:`seacue.tools`: offline jobs (evaluation, plots, reports);
+- :mod:`seacue.cli`: the ``seacue`` command.
 
-plus :mod:`seacue.service` (the real-time loop) and :mod:`seacue.tools` (offline jobs).
 Shared conventions (SI units, NED world frame, FRD body frames, Euler ZYX) are set out in
 :mod:`seacue.frames` and :mod:`seacue.motion`.
 """
