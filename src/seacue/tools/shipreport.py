@@ -27,12 +27,12 @@ def turning_report(ship: str, rudder_deg: float, dt: float | None = None, dof: i
 
     Keys: ``advance_L``, ``transfer_L``, ``tactical_diameter_L``, ``t90_s`` and
     ``steady_diameter_L``, ``t180_s``, ``speed_ratio``, ``speed_loss`` (1 - ratio),
-    ``heel_steady_deg``, ``heel_max_deg``, ``ship``, ``rudder_deg``, ``dt_s``.
+    ``heel_steady_deg``, ``heel_max_deg``, ``ship``, ``rudder_deg``, ``dt_s``, ``dof``.
     """
     m = Maneuvers(ship_preset(ship), dt=dt, dof=dof)
     res = m.turning(rudder_deg).as_dict()
     res["speed_loss"] = 1.0 - res["speed_ratio"]
-    res.update({"ship": ship, "rudder_deg": float(rudder_deg), "dt_s": m.dt})
+    res.update({"ship": ship, "rudder_deg": float(rudder_deg), "dt_s": m.dt, "dof": dof})
     return res
 
 
@@ -43,7 +43,8 @@ def zigzag_report(
     dt: float | None = None,
     dof: int = 4,
 ) -> dict:
-    """Zig-zag indices: ``overshoots_deg`` and ``peak_times_s`` in order, ``switch_times_s``."""
+    """Zig-zag indices: ``overshoots_deg`` and ``peak_times_s`` in order, ``switch_times_s``,
+    and ``ship``, ``angle_deg``, ``rudder_deg``, ``dt_s``, ``dof``."""
     m = Maneuvers(ship_preset(ship), dt=dt, dof=dof)
     res = m.zigzag(angle_deg, rudder_deg).as_dict()
     res.update(
@@ -52,6 +53,7 @@ def zigzag_report(
             "angle_deg": float(angle_deg),
             "rudder_deg": float(angle_deg if rudder_deg is None else rudder_deg),
             "dt_s": m.dt,
+            "dof": dof,
         }
     )
     return res
