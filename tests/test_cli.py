@@ -1,10 +1,38 @@
 """The command line: --help everywhere, the demo end to end with its JSON keys and files."""
 
+import argparse
 import json
+import subprocess
+import sys
 
 import pytest
 
-from seacue.cli import main
+from seacue.cli import build_parser, main
+
+#: Every command group and subcommand of ``seacue``, as typed after ``seacue``.
+COMMANDS = [
+    (),
+    ("demo",),
+    ("run",),
+    ("config",),
+    ("config", "example"),
+    ("config", "check"),
+    ("mock-rig",),
+    ("rig",),
+    ("rig", "info"),
+    ("rig", "jog"),
+    ("ocean",),
+    ("ocean", "plot"),
+    ("ship",),
+    ("ship", "turning"),
+    ("ship", "zigzag"),
+    ("ship", "simulate"),
+    ("washout",),
+    ("washout", "plot"),
+    ("imu",),
+    ("imu", "info"),
+]
+GROUPS = [c[0] for c in COMMANDS if len(c) == 2 and (c[0],) in COMMANDS]
 
 DEMO_KEYS = {
     "duration_s",
@@ -20,12 +48,60 @@ DEMO_KEYS = {
 }
 
 
-@pytest.mark.parametrize("cmd", [[], ["demo"], ["mock-rig"]])
+def _command_paths(parser, path=()):
+    """Every command path of ``parser``'s tree (walked through its sub-parser actions)."""
+    yield path
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, child in action.choices.items():
+                yield from _command_paths(child, (*path, name))
+
+
+def test_the_command_list_is_the_whole_tree():
+    # A command added to the parser and not to COMMANDS would escape test_help.
+    assert sorted(_command_paths(build_parser())) == sorted(COMMANDS)
+
+
+@pytest.mark.parametrize("cmd", COMMANDS, ids=lambda c: " ".join(c) or "seacue")
 def test_help(cmd, capsys):
     with pytest.raises(SystemExit) as exc:
         main([*cmd, "--help"])
     assert exc.value.code == 0
-    assert "usage: seacue" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert out.startswith(" ".join(("usage: seacue", *cmd)) + " ")
+    assert "show this help message and exit" in out
+
+
+@pytest.mark.parametrize("group", ["", *GROUPS])
+def test_a_group_without_its_action_prints_its_help(group, capsys):
+    # Every group is built one way: no action -> its help on stdout, exit status 2.
+    assert main([group] if group else []) == 2
+    out, err = capsys.readouterr()
+    assert out.startswith(f"usage: seacue {group}".rstrip() + " ") and err == ""
+    if group:
+        assert "ACTION" in out
+
+
+def test_importing_the_cli_loads_no_numerics():
+    # seacue run must reach its first datagram fast: building the parser imports no numpy,
+    # scipy, control or matplotlib (the handlers import what they need).
+    code = (
+        "import sys, seacue.cli; seacue.cli.build_parser(); "
+        "print(sorted({'numpy', 'scipy', 'control', 'matplotlib', 'casadi'} & set(sys.modules)))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
+    assert out.strip() == "[]"
+
+
+def test_python_dash_m_seacue_runs_the_same_main():
+    res = subprocess.run(
+        [sys.executable, "-m", "seacue", "--version"], capture_output=True, text=True, check=True
+    )
+    from seacue import __version__
+
+    assert res.stdout.strip() == f"seacue {__version__}"
 
 
 @pytest.mark.slow

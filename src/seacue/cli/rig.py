@@ -126,9 +126,8 @@ def _cmd_rig_info(args: argparse.Namespace) -> int:
     print(f"condition number at neutral: {res['condition_number_home']:.3f}")
     print(f"{'DOF':<8}{'negative':>12}{'positive':>12}")
     for name, (neg, pos) in res["excursions"].items():
-        if name in ("surge", "sway", "heave"):
-            unit = "m"
-        else:
-            unit, neg, pos = "deg", math.degrees(neg), math.degrees(pos)
+        unit = "m"
+        if name in res["excursions_deg"]:  # the rotations, shown in degrees
+            (neg, pos), unit = res["excursions_deg"][name], "deg"
         print(f"{name:<8}{neg:>10.4f} {unit:<3}{pos:>8.4f} {unit}")
     return 0
