@@ -31,7 +31,7 @@ log = logging.getLogger("seacue")
 Handler = Callable[[argparse.Namespace], int]
 
 #: What ``ArgumentParser.add_subparsers`` returns (each command module adds its parsers here).
-SubParsers = argparse._SubParsersAction  # the only public way to name it
+SubParsers = argparse._SubParsersAction  # argparse gives this class no public name
 
 #: Thread pools of the linear-algebra libraries. seacue's per-tick work uses tiny matrices, for
 #: which extra BLAS threads only spin and compete with the real-time loop (and, on a 2-core
