@@ -21,14 +21,6 @@ Run: python benchmarks/cueing.py [--duration S] [--rate HZ] [--markdown]
 
 from __future__ import annotations
 
-import os
-import sys
-
-# Run as a script, this file's folder comes first on sys.path, and benchmarks/platform.py
-# would then shadow the standard library's ``platform`` (which numpy imports): drop it.
-if sys.path and os.path.abspath(sys.path[0]) == os.path.dirname(os.path.abspath(__file__)):
-    sys.path.pop(0)
-
 import argparse
 import json
 import time

@@ -9,16 +9,9 @@ milliseconds, and the ratio of each median to the reference median of the same b
 
 from __future__ import annotations
 
-import os
-import sys
-
-# Run as a script, this file's folder comes first on sys.path, and benchmarks/platform.py
-# would then shadow the standard library's ``platform`` (which numpy imports): drop it.
-if sys.path and os.path.abspath(sys.path[0]) == os.path.dirname(os.path.abspath(__file__)):
-    sys.path.pop(0)
-
 import argparse
 import json
+import os
 import time
 
 import numpy as np

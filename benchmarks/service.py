@@ -36,20 +36,14 @@ the service pinned to CPU 0 under ``SCHED_FIFO`` (``service.realtime_priority``,
 
 from __future__ import annotations
 
-import os
-import sys
-
-# Run as a script, this file's folder comes first on sys.path, and benchmarks/platform.py
-# would then shadow the standard library's ``platform`` (which numpy imports): drop it.
-if sys.path and os.path.abspath(sys.path[0]) == os.path.dirname(os.path.abspath(__file__)):
-    sys.path.pop(0)
-
 import argparse
 import json
 import math
+import os
 import socket
 import struct
 import subprocess
+import sys
 import threading
 import time
 import zlib

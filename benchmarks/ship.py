@@ -31,16 +31,9 @@ the figures to read.
 
 from __future__ import annotations
 
-import os
-import sys
-
-# Run as a script, this file's folder comes first on sys.path, and benchmarks/platform.py
-# would then shadow the standard library's ``platform`` (which numpy imports): drop it.
-if sys.path and os.path.abspath(sys.path[0]) == os.path.dirname(os.path.abspath(__file__)):
-    sys.path.pop(0)
-
 import json
 import math
+import os
 import statistics
 import time
 from dataclasses import replace
@@ -343,8 +336,9 @@ def _ocean_timings() -> dict[str, object]:
 
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "ocean.py")
     spec = importlib.util.spec_from_file_location("seacue_bench_ocean", path)
-    mod = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
-    spec.loader.exec_module(mod)  # type: ignore[union-attr]
+    assert spec is not None and spec.loader is not None, path
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
     return mod.ocean_timings()
 
 

@@ -1,8 +1,6 @@
-# ruff: noqa: A005
-# (The issue names this file benchmarks/platform.py; see the sys.path note below.)
 """Platform kinematics and codecs: timings as JSON (one object on stdout).
 
-Run: python benchmarks/platform.py [--poses N] [--repeats R]
+Run: python benchmarks/mechanism.py [--poses N] [--repeats R]
 
 - Batch inverse kinematics: seacue's ``inverse_kinematics`` against a plain numpy reference
   (rotation matrices from ``Rz @ Ry @ Rx`` stacks, then one ``np.linalg.norm`` per leg) on the
@@ -20,16 +18,9 @@ The machine may be shared: absolute times are noisy, so medians and ratios are r
 
 from __future__ import annotations
 
-import os
-import sys
-
-# Run as a script, this file's folder comes first on sys.path and its name would shadow the
-# standard library's ``platform`` (which numpy imports): drop the folder before importing.
-if sys.path and os.path.abspath(sys.path[0]) == os.path.dirname(os.path.abspath(__file__)):
-    sys.path.pop(0)
-
 import argparse
 import json
+import os
 import time
 
 import numpy as np
@@ -119,7 +110,7 @@ def main() -> None:
         worst[0] = max(worst[0], float(np.max(np.abs(q - traj[i]))))
         state["q"] = q
 
-    for i in range(200):
+    for i in range(min(200, n)):  # warm-up (and the C build if the cache is cold)
         forward_kinematics(g, lengths[i], traj[i])
     fk_warm_stats = _per_call_us(fk_warm, n)
 
