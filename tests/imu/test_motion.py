@@ -11,8 +11,14 @@ import pytest
 
 from seacue.errors import MotionDataError
 from seacue.frames import euler_to_matrix
-from seacue.imu.motion import axis_matrix, resample_uniform, world_matrix
-from seacue.tools import ImuLog, Mounting, read_imu_log, to_vehicle_motion
+from seacue.imu import ImuLog, Mounting, read_imu_log, to_vehicle_motion
+from seacue.imu.motion import (
+    axis_matrix,
+    resample_uniform,
+    to_vehicle_motion_with_report,
+    world_matrix,
+)
+from seacue.motion import VehicleMotion
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 G = 9.80665
@@ -39,13 +45,29 @@ def test_level_sensor_at_rest_gives_seacue_specific_force():
     t = np.arange(50) * 0.01
     acc = np.tile([0.0, 0.0, G], (50, 1))
     log = make_log(t, acc, np.zeros((50, 3)), np.zeros((50, 3)))
-    vm, rep = to_vehicle_motion(log, mounting="FLU", return_report=True)
+    vm, rep = to_vehicle_motion_with_report(log, mounting="FLU")
     np.testing.assert_allclose(vm.f_body, np.tile([0.0, 0.0, -G], (50, 1)), rtol=0, atol=1e-15)
     np.testing.assert_allclose(vm.euler, 0.0, atol=1e-15)
     assert rep["gravity_cosine"] == pytest.approx(1.0, abs=1e-12)
     # the same sensor mounted FRD-aligned would read -1 g on its z (down) axis
     log2 = make_log(t, -acc, np.zeros((50, 3)), np.zeros((50, 3)), frame="NED")
     np.testing.assert_allclose(to_vehicle_motion(log2, mounting="FRD").f_body[:, 2], -G)
+
+
+def test_one_return_type_and_the_deprecated_report_flag():
+    # to_vehicle_motion returns the motion only; the report comes from its sibling, and the
+    # old return_report=True still gives (motion, report) with a DeprecationWarning.
+    t = np.arange(50) * 0.01
+    log = make_log(t, np.tile([0.0, 0.0, G], (50, 1)), np.zeros((50, 3)), np.zeros((50, 3)))
+    vm = to_vehicle_motion(log, mounting="FLU")
+    vm2, rep = to_vehicle_motion_with_report(log, mounting="FLU")
+    assert isinstance(vm, VehicleMotion) and isinstance(rep, dict)
+    with pytest.warns(DeprecationWarning, match=r"to_vehicle_motion_with_report"):
+        vm3, rep3 = to_vehicle_motion(log, mounting="FLU", return_report=True)
+    for other in (vm2, vm3):
+        for name in ("t", "f_body", "omega_body", "euler"):
+            np.testing.assert_array_equal(getattr(other, name), getattr(vm, name))
+    assert rep3 == rep and rep["samples_out"] == 50 and rep["rate_hz"] == pytest.approx(100.0)
 
 
 def test_acc_sign_for_sensors_reporting_gravity_direction():
@@ -175,7 +197,7 @@ def test_short_gaps_are_interpolated_and_counted():
     gyro[10:13] = np.nan  # 3 samples: 0.4 s between the valid neighbours
     gyro[30, 1] = np.nan
     log = make_log(t, np.tile([0, 0, G], (50, 1)), gyro, np.zeros((50, 3)))
-    vm, rep = to_vehicle_motion(log, mounting="FLU", max_gap_s=0.5, return_report=True)
+    vm, rep = to_vehicle_motion_with_report(log, mounting="FLU", max_gap_s=0.5)
     assert rep["gaps_filled"]["gyro"] == 2 and rep["samples_filled"]["gyro"] == 4
     np.testing.assert_allclose(vm.omega_body[:, 0], 0.01 * vm.t, rtol=0, atol=1e-15)
 
@@ -205,7 +227,7 @@ def test_missing_rows_raise_and_edges_are_trimmed():
     acc = np.tile([0, 0, G], (50, 1))
     acc[:2] = np.nan  # a Witmotion log that starts mid-burst
     log = make_log(t, acc, gyro, np.zeros((50, 3)))
-    vm, rep = to_vehicle_motion(log, mounting="FLU", return_report=True)
+    vm, rep = to_vehicle_motion_with_report(log, mounting="FLU")
     assert rep["trimmed_start_s"] == pytest.approx(0.2) and vm.t[0] == pytest.approx(0.2)
 
 
@@ -220,8 +242,8 @@ def test_real_vessel_cut_needs_an_explicit_choice():
 
 def test_real_vessel_cut_converted_with_gravity_and_centripetal_terms():
     log = read_imu_log(DATA / "canboat_furuno-130842_cut.csv")
-    grav, rep = to_vehicle_motion(
-        log, mounting="FRD", specific_force="gravity", rate_hz=10.0, return_report=True
+    grav, rep = to_vehicle_motion_with_report(
+        log, mounting="FRD", specific_force="gravity", rate_hz=10.0
     )
     assert rep["samples_in"] == 301 and len(grav) >= 290
     np.testing.assert_allclose(np.diff(grav.t), 0.1, rtol=0, atol=1e-12)  # uniform grid

@@ -16,7 +16,7 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -43,6 +43,7 @@ __all__ = [
     "resample_uniform",
     "specific_force_from_attitude",
     "to_vehicle_motion",
+    "to_vehicle_motion_with_report",
     "world_matrix",
 ]
 
@@ -260,10 +261,14 @@ def _integrate_attitude(t: FloatArray, omega: FloatArray, f: FloatArray | None) 
     return e
 
 
-def to_vehicle_motion(
+#: What ``mounting=`` takes (see :func:`to_vehicle_motion`).
+MountingLike = str | Mounting | Sequence[float] | ArrayLike
+
+
+def to_vehicle_motion_with_report(
     log_: ImuLog,
     *,
-    mounting: str | Mounting | Sequence[float] | ArrayLike,
+    mounting: MountingLike,
     rate_hz: float | None = None,
     acc_sign: float = 1.0,
     specific_force: str = "measured",
@@ -273,97 +278,22 @@ def to_vehicle_motion(
     t_stop: float | None = None,
     g: float = G,
     anti_alias: bool = True,
-    return_report: bool = False,
-) -> VehicleMotion | tuple[VehicleMotion, dict[str, Any]]:
-    """An IMU log as the motion of the vehicle it was mounted in (body FRD, NED, uniform t).
+) -> tuple[VehicleMotion, dict[str, Any]]:
+    """An IMU log as vehicle motion, with a report of what the conversion did.
 
-    Parameters
-    ----------
-    log_ : ImuLog
-        From :func:`seacue.imu.readers.read_imu_log`.
-    mounting : str, Mounting, (3,) or (3, 3) array_like
-        Required: how the sensor sits in the vehicle, so that ``v_body = M @ v_sensor``. A
-        named axis map (``"FLU"``: sensor x forward, y left, z up, the convention of Witmotion
-        modules and Xsens MTi casings laid flat with x to the bow; ``"FRD"``: already body
-        axes, as the vessel captures, PX4 and seacue CSVs are; ``"RFU"``: a phone lying screen
-        up with its top toward the bow, since phone axes are x right, y top, z out of the
-        screen), a :class:`Mounting` (axis map plus a small misalignment), Euler angles
-        ``(roll, pitch, yaw)`` [rad] of the sensor relative to the body, or a rotation matrix.
-        There is no default: a wrong guess here flips signs silently, so the caller states it.
-    rate_hz : float, optional
-        Rate of the uniform output grid [Hz] (default: the log's median rate). The washout
-        and vestibular filters are discretised for a fixed step and need a uniform grid.
-    acc_sign : {1.0, -1.0}
-        Accelerometer sign convention. ``+1`` (default): the sensor reports specific force,
-        reading about +9.81 m/s^2 on an axis that points up at rest (Witmotion, Xsens, PX4,
-        Android and phyphox). Rotated into FRD, where up is -z, a level sensor at rest then
-        gives ``f = (0, 0, -9.80665)``, seacue's convention, with no extra sign flip. ``-1``:
-        the sensor reports the gravity-direction "acceleration" (-1 g on an up axis at rest,
-        as iOS Core Motion does), which is negated.
-    specific_force : {"measured", "gravity", "gravity+centripetal"}
-        ``"measured"`` (default) uses the accelerometer and raises for a log without one.
-        For logs without accelerations (the vessel captures) it must be asked for explicitly:
-        ``"gravity"`` builds ``f = R^T (0 - g_world)`` from the attitude alone (the felt tilt,
-        no kinematic acceleration); ``"gravity+centripetal"`` adds the centripetal
-        acceleration of a turn, ``a_world = Rz(yaw) (0, U dpsi/dt, 0)``, with ``U`` the log's
-        speed (``extra["speed"]``, over ground for the vessel captures) and ``dpsi/dt`` the
-        turn rate from the body rates and attitude: ``f = R^T (a_world - g_world)``. It leaves
-        out surge acceleration, sway and heave motion and the lever arm to the bridge, so it
-        is a lower bound of what a person on board feels.
-    attitude : {"measured", "integrate"}
-        ``"measured"`` (default) uses the log's attitude and raises for a log without one.
-        ``"integrate"`` integrates the Euler rates ``T(euler) omega`` (Heun's method) from
-        a roll and pitch estimated from the mean specific force of the first second and a yaw
-        of 0; gyro bias makes it drift, so it suits short logs only (phyphox).
-    max_gap_s : float
-        Longest gap [s] filled by linear interpolation (the time between the valid samples on
-        either side of a run of missing values, and the longest step between timestamps).
-        Samples missing at either end are trimmed, not filled; the report counts both.
-    t_start, t_stop : float, optional
-        Keep only ``t_start <= t <= t_stop`` [s] of the log.
-    g : float
-        Gravitational acceleration [m/s^2].
-    anti_alias : bool
-        Low-pass before downsampling (see :func:`resample_uniform`).
-    return_report : bool
-        Also return a dict of what was done: ``rate_hz``, ``samples_in``, ``samples_out``,
-        ``gaps_filled`` and ``samples_filled`` per quantity, ``trimmed_start_s``,
-        ``trimmed_end_s``, ``specific_force``, ``attitude``, ``gravity_cosine`` (the mean
-        cosine between measured specific force and gravity from the attitude; near 1 when the
-        mounting and ``acc_sign`` are right).
+    The same conversion as :func:`to_vehicle_motion` (see there for the parameters, the
+    conventions and the errors), returning the report beside the motion.
 
     Returns
     -------
-    VehicleMotion or (VehicleMotion, dict)
-
-    Raises
-    ------
-    MotionDataError
-        For a missing quantity that was not asked to be synthesised, a gap longer than
-        ``max_gap_s`` (naming the quantity and the time range), a bad mounting or option, or
-        too few samples.
-
-    Warns
-    -----
-    UserWarning
-        When the measured specific force points against gravity from the attitude on average
-        (``gravity_cosine`` < 0): the mounting or ``acc_sign`` is very likely wrong.
-
-    Notes
-    -----
-    With ``M`` the sensor-to-body rotation, ``C`` the log's attitude frame to NED and
-    ``R_s`` the sensor attitude: ``f = acc_sign M acc``, ``omega = M gyro`` and the body
-    attitude ``R = C R_s M^T``. For a z-up sensor with x forward ("FLU") whose attitude is
-    relative to a z-up world with x toward its yaw zero ("NWU"), this keeps roll and negates
-    pitch and yaw, the usual FLU-to-FRD conversion.
-
-    References
-    ----------
-    T. I. Fossen, *Handbook of Marine Craft Hydrodynamics and Motion Control*, 2nd ed., Wiley
-    2021, ch. 2 (Euler ZYX, the Euler-rate matrix T, NED and body frames; an accelerometer
-    measures specific force ``f = R^T (a - g)``).
-    T. Foote, M. Purvis, *REP 103: Standard Units of Measure and Coordinate Conventions*, ROS
-    (body axes x forward, y left, z up, and the FLU-to-FRD relation).
+    motion : VehicleMotion
+        As :func:`to_vehicle_motion` returns it.
+    report : dict
+        What was done: ``rate_hz``, ``samples_in``, ``samples_out``, ``gaps_filled`` and
+        ``samples_filled`` per quantity, ``trimmed_start_s``, ``trimmed_end_s``,
+        ``specific_force``, ``attitude``, ``gravity_cosine`` (the mean cosine between measured
+        specific force and gravity from the attitude; near 1 when the mounting and
+        ``acc_sign`` are right; None unless ``specific_force="measured"``).
     """
     where = f"{log_.source}: " if log_.source else ""
     if specific_force not in SPECIFIC_FORCE_MODES:
@@ -491,6 +421,170 @@ def to_vehicle_motion(
         gravity_cosine=cosine,
     )
     log.info("%sto_vehicle_motion: %s", where, report)
+    return motion, report
+
+
+@overload
+def to_vehicle_motion(
+    log_: ImuLog,
+    *,
+    mounting: MountingLike,
+    rate_hz: float | None = ...,
+    acc_sign: float = ...,
+    specific_force: str = ...,
+    attitude: str = ...,
+    max_gap_s: float = ...,
+    t_start: float | None = ...,
+    t_stop: float | None = ...,
+    g: float = ...,
+    anti_alias: bool = ...,
+    return_report: Literal[False] = ...,
+) -> VehicleMotion: ...
+
+
+@overload
+def to_vehicle_motion(
+    log_: ImuLog,
+    *,
+    mounting: MountingLike,
+    rate_hz: float | None = ...,
+    acc_sign: float = ...,
+    specific_force: str = ...,
+    attitude: str = ...,
+    max_gap_s: float = ...,
+    t_start: float | None = ...,
+    t_stop: float | None = ...,
+    g: float = ...,
+    anti_alias: bool = ...,
+    return_report: Literal[True],
+) -> tuple[VehicleMotion, dict[str, Any]]: ...
+
+
+def to_vehicle_motion(
+    log_: ImuLog,
+    *,
+    mounting: MountingLike,
+    rate_hz: float | None = None,
+    acc_sign: float = 1.0,
+    specific_force: str = "measured",
+    attitude: str = "measured",
+    max_gap_s: float = 0.5,
+    t_start: float | None = None,
+    t_stop: float | None = None,
+    g: float = G,
+    anti_alias: bool = True,
+    return_report: bool = False,
+) -> VehicleMotion | tuple[VehicleMotion, dict[str, Any]]:
+    """An IMU log as the motion of the vehicle it was mounted in (body FRD, NED, uniform t).
+
+    Parameters
+    ----------
+    log_ : ImuLog
+        From :func:`seacue.imu.readers.read_imu_log`.
+    mounting : str, Mounting, (3,) or (3, 3) array_like
+        Required: how the sensor sits in the vehicle, so that ``v_body = M @ v_sensor``. A
+        named axis map (``"FLU"``: sensor x forward, y left, z up, the convention of Witmotion
+        modules and Xsens MTi casings laid flat with x to the bow; ``"FRD"``: already body
+        axes, as the vessel captures, PX4 and seacue CSVs are; ``"RFU"``: a phone lying screen
+        up with its top toward the bow, since phone axes are x right, y top, z out of the
+        screen), a :class:`Mounting` (axis map plus a small misalignment), Euler angles
+        ``(roll, pitch, yaw)`` [rad] of the sensor relative to the body, or a rotation matrix.
+        There is no default: a wrong guess here flips signs silently, so the caller states it.
+    rate_hz : float, optional
+        Rate of the uniform output grid [Hz] (default: the log's median rate). The washout
+        and vestibular filters are discretised for a fixed step and need a uniform grid.
+    acc_sign : {1.0, -1.0}
+        Accelerometer sign convention. ``+1`` (default): the sensor reports specific force,
+        reading about +9.81 m/s^2 on an axis that points up at rest (Witmotion, Xsens, PX4,
+        Android and phyphox). Rotated into FRD, where up is -z, a level sensor at rest then
+        gives ``f = (0, 0, -9.80665)``, seacue's convention, with no extra sign flip. ``-1``:
+        the sensor reports the gravity-direction "acceleration" (-1 g on an up axis at rest,
+        as iOS Core Motion does), which is negated.
+    specific_force : {"measured", "gravity", "gravity+centripetal"}
+        ``"measured"`` (default) uses the accelerometer and raises for a log without one.
+        For logs without accelerations (the vessel captures) it must be asked for explicitly:
+        ``"gravity"`` builds ``f = R^T (0 - g_world)`` from the attitude alone (the felt tilt,
+        no kinematic acceleration); ``"gravity+centripetal"`` adds the centripetal
+        acceleration of a turn, ``a_world = Rz(yaw) (0, U dpsi/dt, 0)``, with ``U`` the log's
+        speed (``extra["speed"]``, over ground for the vessel captures) and ``dpsi/dt`` the
+        turn rate from the body rates and attitude: ``f = R^T (a_world - g_world)``. It leaves
+        out surge acceleration, sway and heave motion and the lever arm to the bridge, so it
+        is a lower bound of what a person on board feels.
+    attitude : {"measured", "integrate"}
+        ``"measured"`` (default) uses the log's attitude and raises for a log without one.
+        ``"integrate"`` integrates the Euler rates ``T(euler) omega`` (Heun's method) from
+        a roll and pitch estimated from the mean specific force of the first second and a yaw
+        of 0; gyro bias makes it drift, so it suits short logs only (phyphox).
+    max_gap_s : float
+        Longest gap [s] filled by linear interpolation (the time between the valid samples on
+        either side of a run of missing values, and the longest step between timestamps).
+        Samples missing at either end are trimmed, not filled; the report counts both.
+    t_start, t_stop : float, optional
+        Keep only ``t_start <= t <= t_stop`` [s] of the log.
+    g : float
+        Gravitational acceleration [m/s^2].
+    anti_alias : bool
+        Low-pass before downsampling (see :func:`resample_uniform`).
+    return_report : bool
+        Deprecated (a :class:`DeprecationWarning`): ``True`` returns ``(motion, report)`` as
+        :func:`to_vehicle_motion_with_report` does; call that function instead.
+
+    Returns
+    -------
+    VehicleMotion
+        Body FRD, attitude relative to NED, on a uniform time grid. The report of the
+        conversion (rate, samples in and out, gaps filled, trimming, ``gravity_cosine``) comes
+        from :func:`to_vehicle_motion_with_report`.
+
+    Raises
+    ------
+    MotionDataError
+        For a missing quantity that was not asked to be synthesised, a gap longer than
+        ``max_gap_s`` (naming the quantity and the time range), a bad mounting or option, or
+        too few samples.
+
+    Warns
+    -----
+    UserWarning
+        When the measured specific force points against gravity from the attitude on average
+        (``gravity_cosine`` < 0): the mounting or ``acc_sign`` is very likely wrong.
+
+    Notes
+    -----
+    With ``M`` the sensor-to-body rotation, ``C`` the log's attitude frame to NED and
+    ``R_s`` the sensor attitude: ``f = acc_sign M acc``, ``omega = M gyro`` and the body
+    attitude ``R = C R_s M^T``. For a z-up sensor with x forward ("FLU") whose attitude is
+    relative to a z-up world with x toward its yaw zero ("NWU"), this keeps roll and negates
+    pitch and yaw, the usual FLU-to-FRD conversion.
+
+    References
+    ----------
+    T. I. Fossen, *Handbook of Marine Craft Hydrodynamics and Motion Control*, 2nd ed., Wiley
+    2021, ch. 2 (Euler ZYX, the Euler-rate matrix T, NED and body frames; an accelerometer
+    measures specific force ``f = R^T (a - g)``).
+    T. Foote, M. Purvis, *REP 103: Standard Units of Measure and Coordinate Conventions*, ROS
+    (body axes x forward, y left, z up, and the FLU-to-FRD relation).
+    """
+    if return_report:
+        warnings.warn(
+            "to_vehicle_motion(..., return_report=True) is deprecated; call "
+            "to_vehicle_motion_with_report(...), which returns (motion, report)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+    motion, report = to_vehicle_motion_with_report(
+        log_,
+        mounting=mounting,
+        rate_hz=rate_hz,
+        acc_sign=acc_sign,
+        specific_force=specific_force,
+        attitude=attitude,
+        max_gap_s=max_gap_s,
+        t_start=t_start,
+        t_stop=t_stop,
+        g=g,
+        anti_alias=anti_alias,
+    )
     return (motion, report) if return_report else motion
 
 

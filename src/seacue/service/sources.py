@@ -530,7 +530,7 @@ def load_replay(settings: Any, rate_hz: float) -> VehicleMotion:
             f"source.replay.mounting: {path} is an IMU log ({log_.format}); say how the sensor "
             'sits in the vehicle, e.g. mounting = "FLU" (see docs/imu.md)'
         )
-    return to_vehicle_motion(  # type: ignore[return-value]
+    return to_vehicle_motion(
         log_,
         mounting=settings.mounting,
         rate_hz=rate_hz,
