@@ -6,7 +6,8 @@ import math
 import control
 import numpy as np
 import pytest
-from scipy.optimize import brentq
+import scipy.signal
+from scipy.optimize import brentq, minimize_scalar
 
 from seacue.errors import MotionDataError, SeacueError
 from seacue.vestibular import (
@@ -20,18 +21,90 @@ T = np.arange(0.0, 60.0, 0.005)
 STEP = np.ones((T.size, 3))
 
 
-def test_default_parameters_are_the_published_set():
-    o = OtolithModel().params
-    assert (o.gain, o.tau_a, o.tau_l, o.tau_s) == (
-        (0.4,) * 3,
-        (13.2,) * 3,
-        (5.33,) * 3,
-        (0.66,) * 3,
+# The transfer functions as the papers write them, coefficients in descending powers of s,
+# built here from the published values and not from seacue's parameter classes.
+# Reid & Nahon (1985), UTIAS Report 296: Young-Meiry otolith K (ta s + 1) / ((tL s + 1)(tS s + 1))
+# with K = 0.4, ta = 13.2 s, tL = 5.33 s, tS = 0.66 s; canal ta tL s^2 / ((ta s + 1)(tL s + 1)
+# (tS s + 1)) with ta = 30 s, tS = 0.1 s and tL = 6.1 / 5.3 / 10.2 s (roll / pitch / yaw).
+# Telban & Cardullo (2005), NASA CR-2005-213747: otolith K = 0.4, ta = 10 s, tL = 5 s,
+# tS = 0.016 s; canal ta = 80 s, tL = 5.73 s, tS = 0.005 s.
+def _otolith_tf(k, ta, tl, ts):
+    return [k * ta, k], np.polymul([tl, 1.0], [ts, 1.0])
+
+
+def _canal_tf(ta, tl, ts):
+    return [ta * tl, 0.0, 0.0], np.polymul(np.polymul([ta, 1.0], [tl, 1.0]), [ts, 1.0])
+
+
+PAPER_SETS = {
+    "reid_nahon_1985": (
+        OtolithModel(),
+        [_otolith_tf(0.4, 13.2, 5.33, 0.66)] * 3,
+        CanalModel(),
+        [_canal_tf(30.0, tl, 0.1) for tl in (6.1, 5.3, 10.2)],
+    ),
+    "telban_cardullo_2005": (
+        OtolithModel(OTOLITH_TELBAN_CARDULLO_2005),
+        [_otolith_tf(0.4, 10.0, 5.0, 0.016)] * 3,
+        CanalModel(CANAL_TELBAN_CARDULLO_2005),
+        [_canal_tf(80.0, 5.73, 0.005)] * 3,
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(PAPER_SETS))
+def test_parameter_sets_give_the_papers_transfer_functions(name):
+    # Behaviour, not fields: each model's frequency response and step response against
+    # scipy.signal on the papers' transfer functions (a swapped or mistyped time constant, or a
+    # parameter wired to the wrong place in the model, changes both).
+    oto, oto_tfs, can, can_tfs = PAPER_SETS[name]
+    w = np.logspace(-3, 3, 200)
+    t = np.arange(0.0, 40.0, 0.01)
+    for model, tfs in ((oto, oto_tfs), (can, can_tfs)):
+        ref = np.column_stack([scipy.signal.freqs(num, den, worN=w)[1] for num, den in tfs])
+        # rtol 1e-10: two evaluations of the same rational function in floating point.
+        np.testing.assert_allclose(model.frequency_response(w), ref, rtol=1e-10, atol=1e-14)
+        y = model.simulate(t, np.ones((t.size, 3)))
+        for axis, (num, den) in enumerate(tfs):
+            _, ref_step = scipy.signal.step((num, den), T=t)
+            # atol 1e-8: two exact discretisations of a step (zero- and first-order hold agree
+            # for a constant input), differing by round-off in the matrix exponentials.
+            np.testing.assert_allclose(y[:, axis], ref_step, rtol=0, atol=1e-8)
+
+
+def test_default_set_reproduces_the_published_step_figures():
+    # The Reid & Nahon set's published step-response figures: otolith peak 0.8116 at 1.925 s,
+    # canal zero crossings 12.30 / 11.26 / 16.77 s (roll / pitch / yaw). First, scipy.signal on
+    # the papers' transfer functions gives them (so the figures and the functions agree,
+    # independently of seacue); then seacue's models give them too.
+    _, oto_tfs, _, can_tfs = PAPER_SETS["reid_nahon_1985"]
+
+    def scipy_step(tf):
+        return lambda x: float(scipy.signal.step(tf, T=[0.0, 0.5 * x, x])[1][-1])
+
+    oto_ref = minimize_scalar(
+        lambda x: -scipy_step(oto_tfs[0])(x), bounds=(1.0, 3.0), method="bounded"
     )
-    c = CanalModel().params
-    assert c.tau_l == (6.1, 5.3, 10.2) and c.tau_s == (0.1,) * 3 and c.tau_a == (30.0,) * 3
-    assert OTOLITH_TELBAN_CARDULLO_2005.tau_s == (0.016,) * 3
-    assert CANAL_TELBAN_CARDULLO_2005.tau_a == (80.0,) * 3
+    # Published to 4 digits (peak) and 1 ms (time; the flat peak is at 1.9244 s).
+    assert -oto_ref.fun == pytest.approx(0.8116, abs=5e-5)
+    assert oto_ref.x == pytest.approx(1.925, abs=1e-3)
+    published = (12.30, 11.26, 16.77)
+    for axis, tf in enumerate(can_tfs):
+        assert brentq(scipy_step(tf), 5.0, 30.0) == pytest.approx(published[axis], abs=5e-3)
+
+    oto, can = OtolithModel(), CanalModel()
+    peak = minimize_scalar(
+        lambda x: -float(oto.step_response(np.array([x]))[0]), bounds=(1.0, 3.0), method="bounded"
+    )
+    assert -peak.fun == pytest.approx(0.8116, abs=5e-5)
+    assert peak.x == pytest.approx(1.925, abs=1e-3)
+    for axis in range(3):
+
+        def canal(x, a=axis):
+            return float(can.step_response(np.array([x]), axis=a)[0])
+
+        zero = brentq(canal, 5.0, 30.0)
+        assert zero == pytest.approx(published[axis], abs=5e-3)  # 2 decimals published
 
 
 def test_otolith_step_peak_value_and_time():
