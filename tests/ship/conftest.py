@@ -1,8 +1,9 @@
-"""Shared, session-scoped compiled ship models (each is compiled once per machine and cached)
-and the independent manoeuvre reference of tests/data."""
+"""Shared, session-scoped compiled ship models (each is compiled once per machine and cached),
+the independent manoeuvre reference of tests/data, and a check of dealt direction shares."""
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from seacue.ship.maneuvers import Maneuvers
@@ -35,3 +36,28 @@ def maneuver_reference():
     if rows[0] != "name,value,unit":
         raise ValueError(f"{path}: expected the header name,value,unit, got {rows[0]!r}")
     return {name: float(val) for name, val, _ in (r.split(",") for r in rows[1:])}
+
+
+def _check_dealt_largest_first(var, groups):
+    """The shares of a largest-first deal of sub-bins (variances ``var``) to directions
+    (``groups``, one boolean mask per direction), as ``deal_directions`` does it.
+
+    When a direction got its last (smallest) sub-bin it held the least variance, so its final
+    load exceeds the final minimum by at most that sub-bin: an exact property of the rule, for
+    any seed. The shares are thus ``1/n`` to within the smallest sub-bins (checked: 1 % of a
+    share).
+    """
+    var = np.asarray(var)
+    load = np.array([var[g].sum() for g in groups])
+    assert load.sum() == pytest.approx(var.sum(), rel=1e-12)  # each sub-bin in one direction
+    last = np.array([var[g].min() for g in groups])
+    # 1e-9 of the total: the rule's tie-break nudge is 1e-12 of the largest sub-bin.
+    assert np.all(load - load.min() <= last + 1e-9 * var.sum())
+    share = load / var.sum()
+    assert np.max(np.abs(share - 1.0 / len(groups))) <= 0.01 / len(groups)
+
+
+@pytest.fixture(scope="session")
+def dealt_largest_first():
+    """Checks the direction shares of a dealt sea (see ``_check_dealt_largest_first``)."""
+    return _check_dealt_largest_first

@@ -91,13 +91,18 @@ def test_phase_speed_in_finite_depth_against_tabulated_example():
 
 def test_heading_of_a_sea_state():
     for heading in (0.0, 90.0, -135.0):
-        ocean = OceanSurface.from_sea_state(2.0, 8.0, heading_deg=heading, spreading_s=20.0)
+        ocean = OceanSurface.from_sea_state(
+            2.0, 8.0, heading_deg=heading, spreading_s=20.0, amplitudes="fixed"
+        )
         comp = ocean.components()
         w = comp.amplitude**2
         mean = math.atan2(np.sum(w * np.sin(comp.direction)), np.sum(w * np.cos(comp.direction)))
-        # Energy-weighted mean direction of a cos-2s sea: the heading, to the grid's angular
-        # resolution and the random amplitudes (~1 degree).
-        assert math.degrees(mean) == pytest.approx(heading, abs=2.0)
+        # Energy-weighted mean direction of a cos-2s sea with amplitudes fixed by the spectrum:
+        # the heading exactly, since each of these headings is a mirror line of the square
+        # wavenumber grid (the axes and the diagonals) and the spreading is even about it.
+        # Round-off only. (A Rayleigh sea's mean direction is that of one random draw, up to
+        # 1.4 degrees off here: a property of the seed, not of the heading.)
+        assert math.degrees(mean) == pytest.approx(heading, abs=1e-9)
 
 
 def test_field_is_real_by_construction(sea):
@@ -129,11 +134,23 @@ def test_hs_from_the_synthesised_sea():
     # wave (15.6 m, ~1 %) and the JONSWAP normalisation error (< 1 %): within 1.5 %.
     assert fixed.spectral_hs == pytest.approx(hs, rel=0.015)
     assert fixed.hs == pytest.approx(fixed.spectral_hs, rel=1e-12)
-    # 4 std of the field over the patch and over 40 frames spread across 400 s.
-    frames = np.stack([fixed.height(t) for t in np.linspace(0.0, 400.0, 40)])
-    # Time sampling leaves a little of the k/-k standing-wave cross terms: 1 %.
-    assert 4 * frames.std() == pytest.approx(fixed.hs, rel=0.01)
-    assert 4 * frames.std() == pytest.approx(hs, rel=0.03)
+    # The variance of the field over the patch and over 40 frames spread across 400 s, by
+    # Parseval from h0 alone: sum over k of |h0(k) e^{-iwt} + conj(h0(-k)) e^{iwt}|^2, i.e.
+    # hs^2 / 16 (the time mean) plus the k/-k standing-wave cross terms
+    # 2 Re sum h0(k) h0(-k) e^{-2iwt}, which these 40 frames do not average out fully.
+    times = np.linspace(0.0, 400.0, 40)
+    frames = np.stack([fixed.height(t) for t in times])
+    n = fixed.n
+    kx, ky = fixed.wavenumbers
+    w = dispersion_omega(np.hypot(kx[:, None], ky[None, :]))
+    h0 = fixed.h0
+    neg = (-np.arange(n)) % n
+    pair = h0 * h0[np.ix_(neg, neg)]
+    cross = 2.0 * np.mean([np.sum(pair * np.exp(-2j * w * t)).real for t in times])
+    # The field has zero mean (h0 at k = 0 is 0); FFT round-off only.
+    np.testing.assert_allclose(frames.var(), fixed.hs**2 / 16 + cross, rtol=1e-10)
+    # The 40 frames average the cross terms to 2e-5 of the variance (the bound: 1e-3).
+    assert abs(cross) < 1e-3 * fixed.hs**2 / 16
     # Rayleigh amplitudes: each seed scatters (about 140 independent modes: 2.5 % in Hs);
     # the mean over 12 seeds is within 2.5 % / sqrt(12) * 3 = 2.2 %, and so is the field's.
     seeds = [OceanSurface.from_sea_state(hs, 10.0, seed=s) for s in range(12)]
@@ -378,28 +395,28 @@ def test_pressure_equivalent_surface_is_the_smith_weighted_sum(depth):
         ocean.pressure_equivalent(-1.0)
 
 
-def test_binned_components_hold_the_patch_variance():
+def test_binned_components_hold_the_patch_variance(dealt_largest_first):
     ocean = OceanSurface.from_sea_state(3.0, 9.0, heading_deg=135.0, n=128, size=2000.0, seed=4)
     comp = ocean.components()
     b = comp.binned(16, 9, math.radians(135.0), 10.0, seed=4)
     # All of the patch's variance, no scaling; one component per sub-bin, each at its own
     # frequency; directions the 9 equal-energy directions, each with 1/9 of the variance
-    # (to the share of the largest sub-bin dealt after the first nine).
+    # (to within the smallest sub-bins: they are dealt largest first).
     assert b.omega.size == 144 and np.unique(b.omega).size == 144
     assert 0.5 * np.sum(b.amplitude**2) == pytest.approx(0.5 * np.sum(comp.amplitude**2), rel=1e-12)
     np.testing.assert_allclose(b.k, b.omega**2 / G, rtol=1e-12)
     var = 0.5 * b.amplitude**2
     rel = np.degrees(b.direction) - 135.0
     dirs = np.degrees(spreading_directions(9, 10.0))
-    for dv in dirs:
-        share = var[np.abs(rel - dv) < 1e-9].sum() / var.sum()
-        assert share == pytest.approx(1.0 / 9.0, rel=0.02)
-    # Long-crested: one component per frequency bin, each in the mean direction of its
-    # waves (the realised patch's, which its Rayleigh amplitudes turn by a few degrees).
-    lc = comp.binned(16, 9, math.radians(135.0), None)
-    assert lc.omega.size == 16
-    mean = math.atan2(
-        np.sum(lc.amplitude**2 * np.sin(lc.direction)),
-        np.sum(lc.amplitude**2 * np.cos(lc.direction)),
+    dealt_largest_first(var, [np.abs(rel - dv) < 1e-9 for dv in dirs])
+    # Long-crested: one component per frequency bin, each in the variance-weighted mean
+    # direction of its waves. With amplitudes fixed by the spectrum the patch is mirror
+    # symmetric about 135 deg (a diagonal of the grid), so every bin's mean direction is
+    # 135 deg exactly (round-off only; a Rayleigh patch turns each bin by its own draw).
+    sym = OceanSurface.from_sea_state(
+        3.0, 9.0, heading_deg=135.0, n=128, size=2000.0, seed=4, amplitudes="fixed"
     )
-    assert math.degrees(mean) == pytest.approx(135.0, abs=5.0)
+    lc = sym.components().binned(16, 9, math.radians(135.0), None)
+    assert lc.omega.size == 16 and np.all(lc.amplitude > 0.0)
+    np.testing.assert_allclose(np.degrees(lc.direction), 135.0, rtol=0, atol=1e-9)
+    assert 0.5 * np.sum(lc.amplitude**2) == pytest.approx(sym.hs**2 / 16, rel=1e-12)

@@ -38,6 +38,13 @@ SKIP = 180.0  # start transient (heave and pitch decay in 6 s, roll in 50 s)
 # mean. Before the sea models were made consistent (long-crested components, the 64 largest
 # patch components scaled up, the raw elevation sampled without Smith's factor) the same run
 # gave heave 0.17 / 0.24 / 0.47 m and roll 0.05 / 0.12 / 0.29 deg.
+# Why statistical tolerances here, where the seeded seas are deterministic: no run is compared
+# with its own earlier output. Each model is compared with an independent prediction (the
+# linear frequency-domain response, a different model of the same waves, whose finite-window
+# beats over 144 components behave as a random estimate), and the models with each other on
+# different realisations of one sea state; the tolerances are the scatter of those comparisons
+# over seeds. The deterministic parts (the waves each model is given) are checked exactly in
+# test_ocean.py, test_spectra.py and test_seakeeping.py.
 TOL_LINEAR = 0.20
 TOL_MODELS = 0.20
 

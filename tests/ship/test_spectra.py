@@ -61,11 +61,42 @@ def test_cos2s_integrates_to_one():
         assert np.trapezoid(cos2s_spreading(th, s), th) == pytest.approx(1.0, rel=1e-6)
 
 
+def _check_sub_bins(w, hs, tp, n, omega_range=(0.5, 3.5), gamma=3.3):
+    """Each of the ``n`` equal sub-bins of the band holds one component, at a frequency
+    inside it, with the variance ``S(omega) d omega`` (exact, for any seed); the sea's m0 thus
+    lies between the lower and upper Darboux sums of the unimodal spectrum over the band."""
+    wp = 2 * math.pi / tp
+    lo, hi = omega_range[0] * wp, omega_range[1] * wp
+    dw = (hi - lo) / n
+    assert w.omega.size == n
+    cell = np.floor((w.omega - lo) / dw).astype(int)
+    assert sorted(cell.tolist()) == list(range(n))
+    var = 0.5 * w.amplitude**2
+    np.testing.assert_allclose(var, jonswap_spectrum(w.omega, hs, tp, gamma) * dw, rtol=1e-12)
+    edges = np.linspace(lo, hi, n + 1)
+    s_e = jonswap_spectrum(edges, hs, tp, gamma)
+    low, high = np.minimum(s_e[:-1], s_e[1:]), np.maximum(s_e[:-1], s_e[1:])
+    peak = int((wp - lo) // dw)  # the bin holding the peak: its maximum is S(wp)
+    high[peak] = float(jonswap_spectrum([wp], hs, tp, gamma)[0])
+    m0 = w.hs**2 / 16
+    assert np.sum(low) * dw * (1 - 1e-12) <= m0 <= np.sum(high) * dw * (1 + 1e-12)
+    return np.sum(low) * dw, np.sum(high) * dw
+
+
 def test_components_reproduce_hs():
-    # Hs of the discretised sea equals that of the spectrum band (64 bins, jittered), within
-    # the band-truncation and bin-sampling error of ~2 %.
-    w = WaveComponents.from_jonswap(3.0, 10.0, seed=4, n_frequencies=128)
-    assert w.hs == pytest.approx(3.0, rel=0.03)
+    # The discretised sea (128 x 9 jittered sub-bins) against the spectrum over its band:
+    # every sub-bin exact, so Hs within the Darboux bounds (0.8 % here) for every seed.
+    hs, tp = 3.0, 10.0
+    for seed in (0, 4, 11):
+        w = WaveComponents.from_jonswap(hs, tp, seed=seed, n_frequencies=128)
+        low, high = _check_sub_bins(w, hs, tp, 128 * 9)
+    assert 4 * math.sqrt(high) / (4 * math.sqrt(low)) < 1.01
+    # The band (0.5 to 3.5 omega_p) holds the spectrum's Hs but for A_gamma's normalisation
+    # (about 1 %, DNV-RP-C205; test_jonswap_hs_and_period_ratios) and the tails (< 0.2 %).
+    wb = np.linspace(0.5, 3.5, 300_001) * 2 * math.pi / tp
+    assert 4 * math.sqrt(spectral_moment(wb, jonswap_spectrum(wb, hs, tp), 0)) == pytest.approx(
+        hs, rel=0.012
+    )
 
 
 def test_components_direction_convention():
@@ -275,7 +306,7 @@ def test_spreading_directions_equal_energy_within_90_deg(n):
             assert rms_set == pytest.approx(rms, rel=0.15)
 
 
-def test_components_short_crested_single_summation():
+def test_components_short_crested_single_summation(dealt_largest_first):
     w = WaveComponents.from_jonswap(3.0, 9.0, heading_deg=40.0, n_frequencies=16, n_directions=9)
     assert w.omega.size == 144
     # Every component at a frequency of its own (no two directions share one), the
@@ -285,13 +316,12 @@ def test_components_short_crested_single_summation():
     dirs = np.degrees(spreading_directions(9, 10.0))
     np.testing.assert_allclose(np.unique(rel.round(9)), dirs, atol=1e-9)
     var = 0.5 * w.amplitude**2
-    for dv in dirs:
-        share = var[np.abs(rel - dv) < 1e-9].sum() / var.sum()
-        # Dealt largest first to the direction holding least: equal to within the smallest
-        # sub-bins' variance (far below 1 % of a share here).
-        assert share == pytest.approx(1.0 / 9.0, rel=0.01)
-    # Hs of the 144 sub-bins over (0.5, 3.5) omega_p: the band truncation and the sampling.
-    assert w.hs == pytest.approx(3.0, rel=0.03)
+    # Dealt largest first to the direction holding least: equal to within the smallest
+    # sub-bins' variance (far below 1 % of a share here).
+    dealt_largest_first(var, [np.abs(rel - dv) < 1e-9 for dv in dirs])
+    # Hs of the 144 sub-bins over (0.5, 3.5) omega_p: each sub-bin exact, the sum within the
+    # band's Darboux bounds (see test_components_reproduce_hs).
+    _check_sub_bins(w, 3.0, 9.0, 144)
     # The nine largest sub-bins (the peak) go one to each direction.
     top = np.argsort(-var)[:9]
     assert np.unique(rel[top].round(9)).size == 9
