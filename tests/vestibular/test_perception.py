@@ -37,14 +37,21 @@ def _motion(shift=0.0, sign=1.0):
     return VehicleMotion(T, f, w, np.zeros((T.size, 3)))
 
 
-def test_threshold_sets():
-    assert REID_NAHON_1985.specific_force == (0.17, 0.17, 0.28)
-    assert REID_NAHON_1985.angular_velocity_deg == (3.0, 3.6, 2.6)
-    assert BENSON_1986_1989.specific_force == (0.063, 0.057, 0.154)
-    np.testing.assert_allclose(
-        BENSON_1986_1989.angular_velocity, np.radians([2.04, 2.07, 1.5]), rtol=1e-12
-    )
+# The published thresholds, written here from the sources (not from seacue): specific force
+# x / y / z [m/s^2], angular velocity roll / pitch / yaw [deg/s]. Reid & Nahon, UTIAS Report
+# 296 (1985); Benson et al., Aviat. Space Environ. Med. 57 (1986) (linear) and 60 (1989)
+# (angular).
+PUBLISHED = {
+    "reid_nahon_1985": (REID_NAHON_1985, (0.17, 0.17, 0.28), (3.0, 3.6, 2.6)),
+    "benson_1986_1989": (BENSON_1986_1989, (0.063, 0.057, 0.154), (2.04, 2.07, 1.5)),
+}
+
+
+def test_dead_band():
     np.testing.assert_allclose(dead_band([-0.5, 0.1, 0.3], 0.2), [-0.3, 0.0, 0.1], atol=1e-15)
+    np.testing.assert_allclose(
+        dead_band([[0.1, -0.4, 1.0]], [0.2, 0.3, 1.0]), [[0.0, -0.1, 0.0]], atol=1e-15
+    )
 
 
 def test_identical_motion_is_perfect():
@@ -65,19 +72,38 @@ def test_delay_is_found_as_lag():
     assert r.angular_velocity.lag_s[1] == pytest.approx(0.4, abs=DT)
 
 
-def test_inverted_cue_is_a_false_cue():
+@pytest.mark.parametrize("name", sorted(PUBLISHED))
+def test_inverted_cue_is_a_false_cue(name):
+    # Each set acts at its published values: the false-cue share the metric reports equals an
+    # independent count with the published threshold, per axis, force and rate alike.
+    thresholds, force, rate_deg = PUBLISHED[name]
     veh, plat = _motion(), _motion(sign=-1.0)
-    r = perceived_error(veh, plat)
+    r = perceived_error(veh, plat, thresholds=thresholds)
     assert r.specific_force.correlation[0] == pytest.approx(-1.0, abs=1e-9)
-    fv, _ = perceived_signals(veh)
-    fp, _ = perceived_signals(plat)
-    # Independent count: platform above threshold with the opposite sign.
-    expect = np.mean((np.abs(fp[:, 0]) > 0.17) & (fp[:, 0] * fv[:, 0] < 0))
-    assert r.specific_force.false_cue_share[0] == pytest.approx(expect, abs=1e-12)
+    fv, wv = perceived_signals(veh)
+    fp, wp = perceived_signals(plat)
+    for axis in range(2):
+        # Platform above threshold with the opposite sign.
+        expect = np.mean((np.abs(fp[:, axis]) > force[axis]) & (fp[:, axis] * fv[:, axis] < 0))
+        assert r.specific_force.false_cue_share[axis] == pytest.approx(expect, abs=1e-12)
+        th = math.radians(rate_deg[axis])
+        expect = np.mean((np.abs(wp[:, axis]) > th) & (wp[:, axis] * wv[:, axis] < 0))
+        assert r.angular_velocity.false_cue_share[axis] == pytest.approx(expect, abs=1e-12)
     assert r.specific_force.false_cue_share[0] > 0.5
     # With the dead band on, errors shrink.
-    rd = perceived_error(veh, plat, use_dead_band=True)
+    rd = perceived_error(veh, plat, thresholds=thresholds, use_dead_band=True)
     assert rd.specific_force.rmse[0] < r.specific_force.rmse[0]
+
+
+def test_published_thresholds_separate_the_counts():
+    # The two sets differ enough to change the count on this motion (so the test above
+    # would notice one set standing in for the other).
+    veh, plat = _motion(), _motion(sign=-1.0)
+    shares = [
+        perceived_error(veh, plat, thresholds=PUBLISHED[n][0]).angular_velocity.false_cue_share
+        for n in sorted(PUBLISHED)
+    ]
+    assert shares[0][:2] != shares[1][:2]
 
 
 def test_felt_motion_of_a_sinusoidal_pose():
