@@ -137,6 +137,7 @@ class ModelConfig:
 
     @property
     def state_names(self) -> tuple[str, ...]:
+        names: tuple[str, ...]
         if self.dof == 3:
             names = ("u", "v", "r", "x", "y", "psi")
         else:
@@ -419,7 +420,7 @@ class ShipModel:
             else:
                 cf_, sf_ = 1.0, 0.0
             angle, cd_, sd_ = rudder
-            trig = (cp_, sp_, cd_, sd_, cf_, sf_)
+            trig: tuple[Any, ...] = (cp_, sp_, cd_, sd_, cf_, sf_)
             if ith is not None:
                 # The seakeeping pitch stays small (|theta| < 0.3 rad: series error < 1e-16).
                 trig = (*trig, *_sincos_small(y[ith], ops))

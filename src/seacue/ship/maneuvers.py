@@ -246,7 +246,9 @@ class Maneuvers:
         zz = states[:, i["zz"]]
         a = math.radians(angle_deg)
         psi = states[:, i["psi"]]
-        switches = [_switch_time(t, zz[j] * psi, j, a) for j in np.flatnonzero(np.diff(zz) != 0.0)]
+        switches = [
+            _switch_time(t, zz[j] * psi, int(j), a) for j in np.flatnonzero(np.diff(zz) != 0.0)
+        ]
         over = [math.degrees(abs(v) - a) for v in peaks_v[:overshoots]]
         return ZigzagResult(
             overshoots_deg=over,

@@ -367,7 +367,7 @@ class ShipParams:
             ),
             service_speed=self.service_speed / r,
             service_rps=None if self.service_rps is None else self.service_rps * r,
-            bridge=tuple(v / s for v in self.bridge),
+            bridge=(self.bridge[0] / s, self.bridge[1] / s, self.bridge[2] / s),
         )
 
 

@@ -34,7 +34,9 @@ nonlinear approaches*, NASA CR-2005-213747 (2005) (the second named set).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import SupportsFloat, cast
 
 import control
 import numpy as np
@@ -61,12 +63,17 @@ Vec3 = tuple[float, float, float]
 
 def _triple(name: str, v: object) -> Vec3:
     try:
-        vals = tuple(float(x) for x in v)  # type: ignore[attr-defined]
-    except TypeError:
-        vals = (float(v),) * 3  # type: ignore[arg-type]
+        vals = tuple(float(x) for x in cast("Iterable[SupportsFloat]", v))
+    except TypeError:  # a single number
+        vals = (float(cast(SupportsFloat, v)),) * 3
     if len(vals) != 3 or not all(math.isfinite(x) and x > 0.0 for x in vals):
         raise SeacueError(f"{name} must be three finite values > 0 (x, y, z), got {v!r}")
-    return vals  # type: ignore[return-value]
+    return vals
+
+
+def _per_axis(*fields: Vec3 | float) -> list[tuple[float, ...]]:
+    """The parameters axis by axis (the fields are triples after ``__post_init__``)."""
+    return list(zip(*cast("tuple[Vec3, ...]", fields), strict=True))
 
 
 @dataclass(frozen=True)
@@ -206,14 +213,15 @@ class OtolithModel(_Vestibular):
     def __init__(self, params: OtolithParams | None = None) -> None:
         self.params = OTOLITH_REID_NAHON_1985 if params is None else params
         p = self.params
-        self.filters = tuple(  # type: ignore[assignment]
+        f = [
             ContinuousFilter(
                 (complex(-1.0 / a),),
                 (complex(-1.0 / lg), complex(-1.0 / s)),
                 k * a / (lg * s),
             )
-            for k, a, lg, s in zip(p.gain, p.tau_a, p.tau_l, p.tau_s, strict=True)
-        )
+            for k, a, lg, s in _per_axis(p.gain, p.tau_a, p.tau_l, p.tau_s)
+        ]
+        self.filters = (f[0], f[1], f[2])
         self.scale = np.array(p.gain, dtype=np.float64)
 
     def step_response(self, t: ArrayLike, axis: int = 0) -> FloatArray:
@@ -238,14 +246,15 @@ class CanalModel(_Vestibular):
     def __init__(self, params: CanalParams | None = None) -> None:
         self.params = CANAL_REID_NAHON_1985 if params is None else params
         p = self.params
-        self.filters = tuple(  # type: ignore[assignment]
+        f = [
             ContinuousFilter(
                 (0j, 0j),
                 (complex(-1.0 / a), complex(-1.0 / lg), complex(-1.0 / s)),
                 (a * lg) / (a * lg * s),
             )
-            for a, lg, s in zip(p.tau_a, p.tau_l, p.tau_s, strict=True)
-        )
+            for a, lg, s in _per_axis(p.tau_a, p.tau_l, p.tau_s)
+        ]
+        self.filters = (f[0], f[1], f[2])
         self.scale = np.ones(3)
 
     def step_response(self, t: ArrayLike, axis: int = 0) -> FloatArray:

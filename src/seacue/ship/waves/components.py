@@ -148,7 +148,7 @@ class WaveComponents:
         dw = np.diff(edges)
         w = edges[:-1] + rng.uniform(0.0, 1.0, n) * dw
         var = jonswap_spectrum(w, hs, tp, gamma) * dw
-        if nd == 1:
+        if spreading_s is None or nd == 1:
             rel = np.zeros(n)
         else:
             rel = spreading_directions(nd, spreading_s)[deal_directions(var, nd, rng)]

@@ -294,8 +294,8 @@ class OceanSurface:
             raise SeacueError(f"size must be finite and > 0 m, got {size}")
         dk = 2.0 * math.pi / size
         mi = _fft_ints(n_i)
-        kx = (dk * mi)[:, None]
-        ky = (dk * mi)[None, :]
+        kx = (dk * mi.astype(np.float64))[:, None]
+        ky = (dk * mi.astype(np.float64))[None, :]
         p = np.broadcast_to(np.asarray(spectrum(kx, ky), dtype=np.float64), (n_i, n_i)).copy()
         if not np.all(np.isfinite(p)) or np.any(p < 0.0):
             raise SeacueError("the spectrum must be finite and >= 0 on the wavenumber grid")
@@ -491,12 +491,12 @@ class OceanSurface:
     @property
     def x(self) -> FloatArray:
         """Grid coordinates along x (north) [m], shape (n,)."""
-        return np.arange(self._n) * self.dx
+        return np.arange(self._n, dtype=np.float64) * self.dx
 
     @property
     def y(self) -> FloatArray:
         """Grid coordinates along y (east) [m], shape (n,)."""
-        return np.arange(self._n) * self.dx
+        return np.arange(self._n, dtype=np.float64) * self.dx
 
     @property
     def wavenumbers(self) -> tuple[FloatArray, FloatArray]:

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.fft
@@ -91,7 +92,7 @@ class PointSampler:
         z, wq = np.polynomial.legendre.leggauss(96)
         alpha = 0.5 * KERNEL_WIDTH * self._hf
 
-        def transform(k: FloatArray) -> FloatArray:
+        def transform(k: NDArray[np.floating[Any]]) -> FloatArray:
             return 0.5 * KERNEL_WIDTH * (np.cos(np.outer(k, alpha * z)) @ (wq * _es_kernel(z)))
 
         self._deconv = 1.0 / transform(dk * np.fft.fftfreq(n, 1.0 / n))  # (n,)
@@ -257,7 +258,7 @@ class OceanComponents(WaveComponents):
         cum = np.cumsum(var[order]) / np.sum(var)
         tail = 0.5 * (1.0 - coverage)
         w_lo = self.omega[order][np.searchsorted(cum, tail)]
-        w_hi = self.omega[order][min(np.searchsorted(cum, 1.0 - tail), cum.size - 1)]
+        w_hi = self.omega[order][min(int(np.searchsorted(cum, 1.0 - tail)), cum.size - 1)]
         width = max(w_hi - w_lo, 1e-12) / n
         cell = np.clip(((self.omega - w_lo) / width).astype(np.int64), 0, n - 1)
         v = np.bincount(cell, var, n)
@@ -265,7 +266,7 @@ class OceanComponents(WaveComponents):
         vs = np.where(empty, 1.0, v)
         centre = w_lo + width * (np.arange(n) + 0.5)
         w = np.where(empty, centre, np.bincount(cell, var * self.omega, n) / vs)
-        if nd == 1:
+        if spreading_s is None or nd == 1:
             ex = np.bincount(cell, var * np.cos(self.direction), n)
             ey = np.bincount(cell, var * np.sin(self.direction), n)
             chi = np.where(empty, heading, np.arctan2(ey, ex))
