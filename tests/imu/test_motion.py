@@ -78,8 +78,11 @@ def test_acc_sign_for_sensors_reporting_gravity_direction():
     log = make_log(t, acc, np.zeros((20, 3)), np.zeros((20, 3)))
     vm = to_vehicle_motion(log, mounting="FLU", acc_sign=-1.0)
     np.testing.assert_allclose(vm.f_body[:, 2], -G, rtol=0, atol=1e-15)
-    with pytest.warns(UserWarning, match=r"against gravity.*mean cosine -1.00.*acc_sign"):
-        to_vehicle_motion(log, mounting="FLU")
+    against = r"against gravity.*mean cosine -1.00.*acc_sign"
+    for convert in (to_vehicle_motion, to_vehicle_motion_with_report):
+        with pytest.warns(UserWarning, match=against) as rec:
+            convert(log, mounting="FLU")
+        assert rec[0].filename == __file__  # the warning points at the caller
     with pytest.raises(MotionDataError, match="acc_sign must be"):
         to_vehicle_motion(log, mounting="FLU", acc_sign=2.0)
 

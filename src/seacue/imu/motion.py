@@ -295,6 +295,39 @@ def to_vehicle_motion_with_report(
         specific force and gravity from the attitude; near 1 when the mounting and
         ``acc_sign`` are right; None unless ``specific_force="measured"``).
     """
+    return _convert(
+        log_,
+        mounting=mounting,
+        rate_hz=rate_hz,
+        acc_sign=acc_sign,
+        specific_force=specific_force,
+        attitude=attitude,
+        max_gap_s=max_gap_s,
+        t_start=t_start,
+        t_stop=t_stop,
+        g=g,
+        anti_alias=anti_alias,
+        stacklevel=3,
+    )
+
+
+def _convert(
+    log_: ImuLog,
+    *,
+    mounting: MountingLike,
+    rate_hz: float | None,
+    acc_sign: float,
+    specific_force: str,
+    attitude: str,
+    max_gap_s: float,
+    t_start: float | None,
+    t_stop: float | None,
+    g: float,
+    anti_alias: bool,
+    stacklevel: int,
+) -> tuple[VehicleMotion, dict[str, Any]]:
+    """The conversion of :func:`to_vehicle_motion_with_report`; ``stacklevel`` points its
+    warning at the public function's caller."""
     where = f"{log_.source}: " if log_.source else ""
     if specific_force not in SPECIFIC_FORCE_MODES:
         raise MotionDataError(
@@ -403,7 +436,7 @@ def to_vehicle_motion_with_report(
                 f"{where}measured specific force points against gravity from the attitude "
                 f"(mean cosine {cosine:.2f}): the mounting or acc_sign is very likely wrong",
                 UserWarning,
-                stacklevel=2,
+                stacklevel=stacklevel,
             )
     elif specific_force == "gravity":
         f = specific_force_from_attitude(euler, g)
@@ -572,7 +605,7 @@ def to_vehicle_motion(
             DeprecationWarning,
             stacklevel=2,
         )
-    motion, report = to_vehicle_motion_with_report(
+    motion, report = _convert(
         log_,
         mounting=mounting,
         rate_hz=rate_hz,
@@ -584,6 +617,7 @@ def to_vehicle_motion(
         t_stop=t_stop,
         g=g,
         anti_alias=anti_alias,
+        stacklevel=3,
     )
     return (motion, report) if return_report else motion
 
