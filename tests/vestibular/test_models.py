@@ -1,4 +1,5 @@
-"""Vestibular models: step responses against closed forms and hand-computed peak and
+"""Vestibular models: both parameter sets against the papers' transfer functions (scipy.signal)
+and the published step figures, step responses against closed forms and hand-computed peak and
 zero-crossing times, frequency responses against python-control, discrete blocks."""
 
 import math
