@@ -12,7 +12,15 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-__all__ = ["FORMATS", "ImuLog", "Mounting", "imu_info", "read_imu_log", "to_vehicle_motion"]
+__all__ = [
+    "FORMATS",
+    "ImuLog",
+    "Mounting",
+    "imu_info",
+    "read_imu_log",
+    "to_vehicle_motion",
+    "to_vehicle_motion_with_report",
+]
 
 _WHERE = {
     "FORMATS": "seacue.imu.readers",
@@ -21,6 +29,7 @@ _WHERE = {
     "read_imu_log": "seacue.imu.readers",
     "Mounting": "seacue.imu.motion",
     "to_vehicle_motion": "seacue.imu.motion",
+    "to_vehicle_motion_with_report": "seacue.imu.motion",
 }
 
 
