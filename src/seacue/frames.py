@@ -9,8 +9,11 @@ Conventions (kept by every module of seacue):
 - Specific force ``f = R^T (a_world - g_world)`` with ``g_world = (0, 0, +G)``, so a body at
   rest and level feels ``f = (0, 0, -G)``.
 
-Every function is vectorised: leading axes broadcast, the last axis (or the last two for
-matrices) holds the vector (or matrix).
+Every numpy function is vectorised: leading axes broadcast, the last axis (or the last two for
+matrices) holds the vector (or matrix). :func:`euler_rotation` and :func:`euler_rates` are the
+formulas themselves, written once over an ``ops`` backend (:mod:`seacue.compiled.ops`): plain
+floats, CasADi expressions for the compiled steps, or numpy arrays element by element (pass
+``numpy`` itself as ``ops``); every other rotation in seacue is built from them.
 
 References
 ----------
@@ -22,10 +25,13 @@ TR8350.2, 3rd ed. (the WGS-84 ellipsoid constants).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from seacue.arrays import FloatArray
+from seacue.compiled.ops import MATH_OPS
 
 __all__ = [
     "WGS84_A",
@@ -37,7 +43,9 @@ __all__ = [
     "enu_to_geodetic",
     "euler_from_matrix",
     "euler_rate_matrix",
+    "euler_rates",
     "euler_rates_from_body_rates",
+    "euler_rotation",
     "euler_to_matrix",
     "geodetic_to_ecef",
     "geodetic_to_enu",
@@ -100,6 +108,36 @@ def rot_z(angle: ArrayLike) -> FloatArray:
     )
 
 
+Rows = tuple[tuple[Any, Any, Any], tuple[Any, Any, Any], tuple[Any, Any, Any]]
+
+
+def euler_rotation(roll: Any, pitch: Any, yaw: Any, ops: Any = MATH_OPS) -> Rows:
+    """The body-to-world rotation ``R = Rz(yaw) Ry(pitch) Rx(roll)`` as three rows.
+
+    The one definition of the Euler ZYX rotation: ``ops`` supplies ``cos`` and ``sin``
+    (:data:`~seacue.compiled.ops.MATH_OPS` for floats, :data:`~seacue.compiled.ops.CASADI_OPS`
+    for CasADi expressions, ``numpy`` for arrays of angles [rad], element by element).
+    """
+    cr, sr = ops.cos(roll), ops.sin(roll)
+    cp, sp = ops.cos(pitch), ops.sin(pitch)
+    cy, sy = ops.cos(yaw), ops.sin(yaw)
+    return (
+        (cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
+        (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
+        (-sp, cp * sr, cp * cr),
+    )
+
+
+def euler_rates(roll: Any, pitch: Any, omega: Any, ops: Any = MATH_OPS) -> tuple[Any, Any, Any]:
+    """``d(euler)/dt = T(roll, pitch) omega`` [rad/s] (Fossen eq. 2.41) over ``ops``, for the
+    body rates ``omega = (p, q, r)``; see :func:`euler_rate_matrix`."""
+    p, q, r = omega[0], omega[1], omega[2]
+    cr, sr = ops.cos(roll), ops.sin(roll)
+    cp, sp = ops.cos(pitch), ops.sin(pitch)
+    a = sr * q + cr * r
+    return (p + a * (sp / cp), cr * q - sr * r, a / cp)
+
+
 def euler_to_matrix(euler: ArrayLike) -> FloatArray:
     """Body-to-world rotation ``R = Rz(yaw) Ry(pitch) Rx(roll)``.
 
@@ -114,19 +152,11 @@ def euler_to_matrix(euler: ArrayLike) -> FloatArray:
         Rotation matrices; ``v_world = R @ v_body``.
     """
     e = _last_axis(euler, 3, "euler")
-    cr, sr = np.cos(e[..., 0]), np.sin(e[..., 0])
-    cp, sp = np.cos(e[..., 1]), np.sin(e[..., 1])
-    cy, sy = np.cos(e[..., 2]), np.sin(e[..., 2])
+    rows = euler_rotation(e[..., 0], e[..., 1], e[..., 2], np)
     r = np.empty((*e.shape[:-1], 3, 3))
-    r[..., 0, 0] = cy * cp
-    r[..., 0, 1] = cy * sp * sr - sy * cr
-    r[..., 0, 2] = cy * sp * cr + sy * sr
-    r[..., 1, 0] = sy * cp
-    r[..., 1, 1] = sy * sp * sr + cy * cr
-    r[..., 1, 2] = sy * sp * cr - cy * sr
-    r[..., 2, 0] = -sp
-    r[..., 2, 1] = cp * sr
-    r[..., 2, 2] = cp * cr
+    for i in range(3):
+        for j in range(3):
+            r[..., i, j] = rows[i][j]
     return r
 
 

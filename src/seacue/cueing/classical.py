@@ -57,6 +57,15 @@ is a :class:`~seacue.filters.ContinuousFilter` discretised by Tustin's method, a
 Steps 4 and 6 use the platform attitude of the previous sample (the one-sample delay of every
 discrete implementation of this loop).
 
+The one step of these blocks is written once, over an ``ops`` backend
+(:mod:`seacue.compiled.ops`): :func:`washout_front` (steps 1-3 before the filters: the
+residual specific force, the soft limits, the attitude limit), :func:`washout_coupled` (the
+tilt rate limit, the rotations and the filters of steps 4-7) and :func:`integrate_euler` (the
+vehicle attitude from the body rates when no ``euler`` is given). :class:`ClassicalWashout`
+runs them on floats (the reference, ``run`` and the tools), and
+:mod:`seacue.cueing.compiled` generates the compiled step of the service tick from the same
+functions, with the coefficients and the sample time as run-time inputs.
+
 References
 ----------
 L. D. Reid, M. A. Nahon, *Flight simulation motion-base drive algorithms: Part 1 - Developing
@@ -68,12 +77,14 @@ M. A. Nahon, L. D. Reid, "Simulator motion-drive algorithms: a designer's perspe
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from seacue.arrays import FloatArray
+from seacue.compiled.ops import MATH_OPS
 from seacue.cueing.params import (
     FLIGHT_CLASSICAL,
     SHIP_ATTITUDE,
@@ -88,7 +99,7 @@ from seacue.filters import (
     second_order_highpass,
     second_order_lowpass,
 )
-from seacue.frames import G, euler_rate_matrix
+from seacue.frames import G, euler_rates, euler_rotation
 
 __all__ = [
     "FLIGHT_CLASSICAL",
@@ -96,29 +107,159 @@ __all__ = [
     "SHIP_CLASSICAL",
     "ClassicalParams",
     "ClassicalWashout",
+    "WashoutCoefficients",
     "gravity_specific_force",
+    "integrate_euler",
+    "washout_coupled",
+    "washout_front",
 ]
-
-_F0 = np.array([0.0, 0.0, -G])
-_GW = np.array([0.0, 0.0, G])
 
 
 def gravity_specific_force(roll: ArrayLike, pitch: ArrayLike, g: float = G) -> FloatArray:
     """Specific force of a body at rest tilted by ``roll``, ``pitch`` [rad]; shape (..., 3)."""
     r = np.asarray(roll, dtype=np.float64)
     p = np.asarray(pitch, dtype=np.float64)
-    cp = np.cos(p)
-    return np.stack([g * np.sin(p), -g * cp * np.sin(r), -g * cp * np.cos(r)], -1)
+    return np.stack(_gravity(r, p, np), -1)
 
 
-def rotate_to_inertial(cs: tuple[Any, ...], fx: Any, fy: Any, fz: Any) -> tuple[Any, Any, Any]:
-    """``a = R(beta) f + (0, 0, g)`` with ``R = Rz Ry Rx`` from ``cs = (cos, sin)`` of roll,
-    pitch and yaw; plain arithmetic, so that it serves floats and CasADi expressions alike."""
-    cr, sr, cp, sp, cy, sy = cs
-    ax = cy * cp * fx + (cy * sp * sr - sy * cr) * fy + (cy * sp * cr + sy * sr) * fz
-    ay = sy * cp * fx + (sy * sp * sr + cy * cr) * fy + (sy * sp * cr - cy * sr) * fz
-    az = -sp * fx + cp * sr * fy + cp * cr * fz + G
-    return ax, ay, az
+def _gravity(roll: Any, pitch: Any, ops: Any) -> tuple[Any, Any, Any]:
+    cp = ops.cos(pitch)
+    return (G * ops.sin(pitch), -G * cp * ops.sin(roll), -G * cp * ops.cos(roll))
+
+
+class WashoutCoefficients(NamedTuple):
+    """The numbers of one washout step besides its filters (floats, or CasADi entries of the
+    compiled step's parameter vector): gains and limits per axis, the tilt limits, the
+    rotational-channel mask and the sample time."""
+
+    force_scale: Sequence[Any]  #: k_f (x, y, z) [-]
+    force_limit: Sequence[Any]  #: L_f (x, y, z) [m/s^2]
+    tilt_scale: Sequence[Any]  #: k_t (x, y) [-]
+    rate_scale: Sequence[Any]  #: k_w (roll, pitch, yaw) [-]
+    rate_limit: Sequence[Any]  #: L_w [rad/s]
+    attitude_scale: Sequence[Any]  #: k_a (roll, pitch) [-]
+    attitude_limit: Sequence[Any]  #: L_a [rad]
+    position_limit: Sequence[Any]  #: L_x (x, y, z) [m]
+    rot_mask: Sequence[Any]  #: 1 where a body rate enters the rotational channel, else 0
+    tilt_step: Any  #: the tilt's largest change per sample [rad]
+    tilt_max: Any  #: sine of the largest tilt [-]
+    dt: Any  #: sample time [s]
+
+    def flat(self) -> list[Any]:
+        """The coefficients as one list, in field order."""
+        out: list[Any] = []
+        for v in self:
+            out.extend(v if isinstance(v, (list, tuple)) else [v])
+        return out
+
+    @classmethod
+    def from_flat(cls, v: Any) -> WashoutCoefficients:
+        """The inverse of :meth:`flat` (``v`` indexable: a list, an array, a CasADi vector)."""
+        sizes = (3, 3, 2, 3, 3, 2, 2, 3, 3, 1, 1, 1)
+        parts, i = [], 0
+        for n in sizes:
+            parts.append([v[i + k] for k in range(n)] if n > 1 else v[i])
+            i += n
+        return cls(*parts)
+
+
+#: The number of entries of :meth:`WashoutCoefficients.flat`.
+N_COEFFICIENTS = 27
+
+
+def _soft(limit: Any, gain: Any, x: Any, ops: Any) -> Any:
+    return limit * ops.tanh(gain * x / limit)
+
+
+def washout_front(
+    c: WashoutCoefficients, f: Sequence[Any], w: Sequence[Any], e: Sequence[Any] | None, ops: Any
+) -> tuple[list[Any], list[Any], list[Any]]:
+    """Steps 1-2 of the module notes: the residual specific force ``df`` (against the gravity
+    of the vehicle attitude ``e`` with the attitude channel, ``e = None`` without it), its
+    soft limit ``df_s`` (3), the soft-limited rates ``w_s`` (3) and the tilt low-pass input
+    ``[df_t (x, y), df_s (x, y)]`` (4). Element by element, so ``f``, ``w``, ``e`` may be
+    columns of series with ``ops = numpy``."""
+    g = (0.0, 0.0, -G) if e is None else _gravity(e[0], e[1], ops)
+    df = [f[k] - g[k] for k in range(3)]
+    fk, fl, tk = c.force_scale, c.force_limit, c.tilt_scale
+    df_s = [_soft(fl[k], fk[k], df[k], ops) for k in range(3)]
+    ws = [_soft(c.rate_limit[k], c.rate_scale[k], w[k], ops) for k in range(3)]
+    tilt_in = [_soft(fl[0], tk[0], df[0], ops), _soft(fl[1], tk[1], df[1], ops), df_s[0], df_s[1]]
+    return df_s, ws, tilt_in
+
+
+def washout_attitude(c: WashoutCoefficients, washed: Sequence[Any], ops: Any) -> list[Any]:
+    """Step 3: the soft limit of the washed-out vehicle roll and pitch [rad]."""
+    return [_soft(c.attitude_limit[k], c.attitude_scale[k], washed[k], ops) for k in range(2)]
+
+
+#: ``(tilt roll, tilt pitch, platform roll, pitch, yaw, attitude roll, attitude pitch)`` [rad]:
+#: the state of the coupled part besides its filters (all zero at reset).
+CoupledState = tuple[Any, Any, Any, Any, Any, Any, Any]
+
+
+def washout_coupled(
+    c: WashoutCoefficients,
+    df_s: Sequence[Any],
+    ws: Sequence[Any],
+    lp: Sequence[Any],
+    att: Sequence[Any],
+    state: CoupledState,
+    position: Callable[[list[Any]], Any],
+    angle: Callable[[list[Any]], Any],
+    ops: Any,
+) -> tuple[list[Any], CoupledState]:
+    """One sample of the coupled part (steps 4-7): the tilt with its angle and rate limits,
+    the specific force rotated by the platform attitude, the position and angle filters.
+
+    ``lp`` holds ``LP(df_t)`` (x, y) then ``LP(df_s)`` (x, y); ``att`` the attitude channel's
+    output (zeros without it); ``position`` and ``angle`` step the channel filters (input
+    list -> outputs). Returns the pose ``[x, y, z, roll, pitch, yaw]`` and the next state.
+    """
+    t_roll, t_pitch, br, bp, by, a_r, a_p = state
+    fmin, fmax = ops.fmin, ops.fmax
+    tm, ts = c.tilt_max, c.tilt_step
+    sx = fmin(fmax(lp[0] / G, -tm), tm)
+    sy = fmin(fmax(lp[1] / G, -tm), tm)
+    t_roll = t_roll + fmin(fmax(-ops.asin(sy) - t_roll, -ts), ts)
+    t_pitch = t_pitch + fmin(fmax(ops.asin(sx) - t_pitch, -ts), ts)
+    # The attitude channel's gravity term uses the same (previous-sample) attitude as R,
+    # so that a reproduced list or trim cancels exactly and moves nothing else.
+    ca_p = ops.cos(a_p)
+    fx = G * ops.sin(a_p) + df_s[0] + lp[0] - lp[2]
+    fy = -G * ca_p * ops.sin(a_r) + df_s[1] + lp[1] - lp[3]
+    fz = -G * ca_p * ops.cos(a_r) + df_s[2]
+    r0, r1, r2 = euler_rotation(br, bp, by, ops)
+    a_in = [
+        r0[0] * fx + r0[1] * fy + r0[2] * fz,
+        r1[0] * fx + r1[1] * fy + r1[2] * fz,
+        r2[0] * fx + r2[1] * fy + r2[2] * fz + G,
+    ]
+    y = position(a_in)
+    pl = c.position_limit
+    pos = [pl[k] * ops.tanh(y[k] / pl[k]) for k in range(3)]
+    # d(beta)/dt = T(beta) w_s (Euler-rate matrix with the platform attitude).
+    rates = euler_rates(br, bp, ws, ops)
+    ang = angle([c.rot_mask[k] * rates[k] for k in range(3)])
+    roll = ang[0] + t_roll + att[0]
+    pitch = ang[1] + t_pitch + att[1]
+    yaw = ang[2]
+    return [pos[0], pos[1], pos[2], roll, pitch, yaw], (
+        t_roll,
+        t_pitch,
+        roll,
+        pitch,
+        yaw,
+        att[0],
+        att[1],
+    )
+
+
+def integrate_euler(e: Sequence[Any], w: Sequence[Any], dt: Any, ops: Any) -> list[Any]:
+    """The vehicle attitude one sample on from the body rates ``w`` [rad/s] (explicit Euler
+    with this sample's rates), when no ``euler`` is given."""
+    d = euler_rates(e[0], e[1], w, ops)
+    return [e[k] + dt * d[k] for k in range(3)]
 
 
 class ClassicalWashout:
@@ -153,21 +294,23 @@ class ClassicalWashout:
         self.tilt_filter = FilterBank(ch["tilt"], dt)
         self.angle_filter = FilterBank(ch["angle"], dt)
         self.attitude_filter = FilterBank(ch["attitude"], dt)
-        self._fk = np.array(p.force_scale)
-        self._tk = self._fk[0:2] if p.tilt_scale is None else np.array(p.tilt_scale)
-        self._fl = np.array(p.force_limit)
-        self._fk_t = tuple(float(v) for v in self._fk)
-        self._fl_t = tuple(float(v) for v in self._fl)
-        self._tk_t = tuple(float(v) for v in self._tk)
-        self._wk = np.array(p.rate_scale)
-        self._wl = np.array(p.rate_limit)
-        self._ak = np.array(p.attitude_scale)
-        self._al = np.radians(np.array(p.attitude_limit_deg))
-        self._pl = np.array(p.position_limit)
-        self._tilt_step = math.radians(p.tilt_rate_limit_deg) * self.dt
-        self._tilt_max = math.sin(math.radians(p.tilt_limit_deg))
-        # With the attitude channel, roll and pitch rates do not enter the rotational channel.
-        self._rot_mask = np.array([0.0, 0.0, 1.0]) if p.attitude_channel else np.ones(3)
+        fk = tuple(float(v) for v in p.force_scale)
+        self.coefficients = WashoutCoefficients(
+            force_scale=fk,
+            force_limit=tuple(float(v) for v in p.force_limit),
+            tilt_scale=fk[0:2] if p.tilt_scale is None else tuple(map(float, p.tilt_scale)),
+            rate_scale=tuple(float(v) for v in p.rate_scale),
+            rate_limit=tuple(float(v) for v in p.rate_limit),
+            attitude_scale=tuple(float(v) for v in p.attitude_scale),
+            attitude_limit=tuple(math.radians(v) for v in p.attitude_limit_deg),
+            position_limit=tuple(float(v) for v in p.position_limit),
+            # With the attitude channel, roll and pitch rates do not enter the rotational
+            # channel.
+            rot_mask=(0.0, 0.0, 1.0) if p.attitude_channel else (1.0, 1.0, 1.0),
+            tilt_step=math.radians(p.tilt_rate_limit_deg) * self.dt,
+            tilt_max=math.sin(math.radians(p.tilt_limit_deg)),
+            dt=self.dt,
+        )
         self.reset()
 
     def channel_filters(self) -> dict[str, list[ContinuousFilter]]:
@@ -202,85 +345,14 @@ class ClassicalWashout:
 
     def reset(self) -> None:
         """Return to the neutral pose with all filter states zero."""
-        for bank in (
-            self.position_filter,
-            self.tilt_filter,
-            self.angle_filter,
-            self.attitude_filter,
-        ):
+        for bank in self._banks():
             bank.reset()
-        self._tilt = (0.0, 0.0)  # tilt coordination (roll, pitch) [rad]
-        self._beta = (0.0, 0.0, 0.0)  # platform attitude [rad]
-        self._euler_est = np.zeros(3)  # integrated vehicle attitude (no euler given) [rad]
-        self._att = (0.0, 0.0)  # attitude-channel output of the previous sample [rad]
+        self._state: CoupledState = (0.0,) * 7
+        # Integrated vehicle attitude (no euler given) [rad].
+        self._euler_est: list[float] = [0.0, 0.0, 0.0]
 
-    # -- pieces shared by step and run --------------------------------------------------------
-
-    def _integrate_euler(self, w: FloatArray) -> FloatArray:
-        """Vehicle attitude from body rates (semi-implicit Euler), when no ``euler`` is given."""
-        e = self._euler_est
-        self._euler_est = e + self.dt * (euler_rate_matrix(e) @ w)
-        return self._euler_est
-
-    def _front(
-        self, f: FloatArray, w: FloatArray, euler: FloatArray | None
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Scaled residual specific force, scaled rates, tilt-path input (vectorised)."""
-        if self.params.attitude_channel:
-            df = f - gravity_specific_force(euler[..., 0], euler[..., 1])  # type: ignore[index]
-        else:
-            df = f - _F0
-        df_s = self._fl * np.tanh(self._fk * df / self._fl)
-        ws = self._wl * np.tanh(self._wk * w / self._wl)
-        df_t = self._fl[0:2] * np.tanh(self._tk * df[..., 0:2] / self._fl[0:2])
-        return df_s, ws, np.concatenate([df_t, df_s[..., 0:2]], -1)
-
-    def _attitude(self, washed: FloatArray) -> FloatArray:
-        return self._al * np.tanh(self._ak * washed / self._al)
-
-    def _advance(
-        self, df_s: FloatArray, ws: FloatArray, lp: FloatArray, att: FloatArray
-    ) -> FloatArray:
-        """One sample of the coupled part: tilt rate limit, rotations, channel filters.
-
-        ``lp`` holds ``LP(df_t)`` (x, y) then ``LP(df_s)`` (x, y). Written with scalars: this
-        runs every tick, and numpy's per-call overhead dominates on 3-vectors.
-        """
-        tm, ts = self._tilt_max, self._tilt_step
-        sx = min(max(lp[0] / G, -tm), tm)
-        sy = min(max(lp[1] / G, -tm), tm)
-        t_roll, t_pitch = self._tilt
-        t_roll += min(max(-math.asin(sy) - t_roll, -ts), ts)
-        t_pitch += min(max(math.asin(sx) - t_pitch, -ts), ts)
-        self._tilt = (t_roll, t_pitch)
-        # The attitude channel's gravity term uses the same (previous-sample) attitude as R,
-        # so that a reproduced list or trim cancels exactly and moves nothing else.
-        a_r, a_p = self._att
-        ca_p = math.cos(a_p)
-        fx = G * math.sin(a_p) + df_s[0] + lp[0] - lp[2]
-        fy = -G * ca_p * math.sin(a_r) + df_s[1] + lp[1] - lp[3]
-        fz = -G * ca_p * math.cos(a_r) + df_s[2]
-        br, bp, by = self._beta
-        cr, sr = math.cos(br), math.sin(br)
-        cp, sp = math.cos(bp), math.sin(bp)
-        ax, ay, az = rotate_to_inertial((cr, sr, cp, sp, math.cos(by), math.sin(by)), fx, fy, fz)
-        pos = self.position_filter.step(np.array([ax, ay, az]))
-        pos = self._pl * np.tanh(pos / self._pl)
-        # d(beta)/dt = T(beta) w_s (Euler-rate matrix with the platform attitude).
-        p_, q_, r_ = ws
-        tp = sp / cp
-        rates = np.array(
-            [p_ + (sr * q_ + cr * r_) * tp, cr * q_ - sr * r_, (sr * q_ + cr * r_) / cp]
-        )
-        ang = self.angle_filter.step(self._rot_mask * rates)
-        out = np.empty(6)
-        out[0:3] = pos
-        out[3] = ang[0] + t_roll + att[0]
-        out[4] = ang[1] + t_pitch + att[1]
-        out[5] = ang[2]
-        self._beta = (out[3], out[4], out[5])
-        self._att = (float(att[0]), float(att[1]))
-        return out
+    def _banks(self) -> tuple[FilterBank, FilterBank, FilterBank, FilterBank]:
+        return (self.position_filter, self.tilt_filter, self.angle_filter, self.attitude_filter)
 
     # -- public faces -------------------------------------------------------------------------
 
@@ -289,40 +361,42 @@ class ClassicalWashout:
     ) -> FloatArray:
         """One sample: specific force (3,) [m/s^2], angular velocity (3,) [rad/s], optional
         vehicle attitude (3,) [rad] -> pose (6,) [m, rad]."""
-        f = np.asarray(f_body, dtype=np.float64)
-        w = np.asarray(omega_body, dtype=np.float64)
-        att = np.zeros(2)
+        c = self.coefficients
+        f = np.asarray(f_body, dtype=np.float64).tolist()
+        w = np.asarray(omega_body, dtype=np.float64).tolist()
+        att: Sequence[Any] = (0.0, 0.0)
         e = None
         if self.params.attitude_channel:
-            e = self._integrate_euler(w) if euler is None else np.asarray(euler, np.float64)
-            att = self._attitude(self.attitude_filter.step(e[0:2]))
-        if e is None:
-            gx, gy, gz = 0.0, 0.0, -G
-        else:
-            cp = math.cos(e[1])
-            gx, gy, gz = G * math.sin(e[1]), -G * cp * math.sin(e[0]), -G * cp * math.cos(e[0])
-        # The same as _front, with scalars (a test checks step against run to 1e-9).
-        dfx, dfy, dfz = f[0] - gx, f[1] - gy, f[2] - gz
-        (fkx, fky, fkz), (flx, fly, flz) = self._fk_t, self._fl_t
-        df_s = np.array(
-            [
-                flx * math.tanh(fkx * dfx / flx),
-                fly * math.tanh(fky * dfy / fly),
-                flz * math.tanh(fkz * dfz / flz),
-            ]
+            if euler is None:
+                self._euler_est = integrate_euler(self._euler_est, w, c.dt, MATH_OPS)
+                e = self._euler_est
+            else:
+                e = np.asarray(euler, dtype=np.float64).tolist()
+            att = washout_attitude(c, self.attitude_filter.step(e[0:2]), MATH_OPS)
+        df_s, ws, tilt_in = washout_front(c, f, w, e, MATH_OPS)
+        lp = self.tilt_filter.step(tilt_in)
+        pose, self._state = washout_coupled(
+            c,
+            df_s,
+            ws,
+            lp,
+            att,
+            self._state,
+            self.position_filter.step,
+            self.angle_filter.step,
+            MATH_OPS,
         )
-        ws = self._wl * np.tanh(self._wk * w / self._wl)
-        tkx, tky = self._tk_t
-        tilt_in = np.array(
-            [flx * math.tanh(tkx * dfx / flx), fly * math.tanh(tky * dfy / fly), df_s[0], df_s[1]]
-        )
-        return self._advance(df_s, ws, self.tilt_filter.step(tilt_in), att)
+        return np.array(pose, dtype=np.float64)
 
     def run(
         self, f_body: ArrayLike, omega_body: ArrayLike, euler: ArrayLike | None = None
     ) -> FloatArray:
         """A series: (n, 3), (n, 3) and optional (n, 3) attitude -> poses (n, 6), from the
-        reset state. The state of :meth:`step` is restored afterwards."""
+        reset state. The state of :meth:`step` is restored afterwards.
+
+        The same formulas as :meth:`step`; the linear filters ahead of the coupled part run
+        over the whole series at once.
+        """
         f = np.asarray(f_body, dtype=np.float64)
         w = np.asarray(omega_body, dtype=np.float64)
         if f.ndim != 2 or f.shape[1] != 3 or w.shape != f.shape:
@@ -330,6 +404,7 @@ class ClassicalWashout:
                 f"f_body and omega_body must both have shape (n, 3), got {f.shape}, {w.shape}"
             )
         n = f.shape[0]
+        c = self.coefficients
         saved = self._save()
         self.reset()
         att = np.zeros((n, 2))
@@ -337,33 +412,40 @@ class ClassicalWashout:
         if self.params.attitude_channel:
             if euler is None:
                 e = np.empty((n, 3))
+                wl = w.tolist()
                 for i in range(n):
-                    e[i] = self._integrate_euler(w[i])
+                    self._euler_est = integrate_euler(self._euler_est, wl[i], c.dt, MATH_OPS)
+                    e[i] = self._euler_est
             else:
                 e = np.asarray(euler, dtype=np.float64)
                 if e.shape != f.shape:
                     raise SeacueError(f"euler must have shape {f.shape}, got {e.shape}")
-            att = self._attitude(self.attitude_filter.run(e[:, 0:2]))
-        df_s, ws, tilt_in = self._front(f, w, e)
-        lp = self.tilt_filter.run(tilt_in)
+            washed = self.attitude_filter.run(e[:, 0:2])
+            att = np.column_stack(washout_attitude(c, washed.T, np))
+        df_s, ws, tilt_in = washout_front(c, f.T, w.T, None if e is None else e.T, np)
+        lp = self.tilt_filter.run(np.column_stack(tilt_in)).tolist()
+        df_l = np.column_stack(df_s).tolist()
+        ws_l = np.column_stack(ws).tolist()
+        att_l = att.tolist()
         out = np.empty((n, 6))
+        state = self._state
+        pos_step, ang_step = self.position_filter.step, self.angle_filter.step
         for i in range(n):
-            out[i] = self._advance(df_s[i], ws[i], lp[i], att[i])
+            pose, state = washout_coupled(
+                c, df_l[i], ws_l[i], lp[i], att_l[i], state, pos_step, ang_step, MATH_OPS
+            )
+            out[i] = pose
         self._restore(saved)
         return out
 
-    def _save(self) -> tuple:
-        banks = (self.position_filter, self.tilt_filter, self.angle_filter, self.attitude_filter)
+    def _save(self) -> tuple[Any, ...]:
         return (
-            tuple(b.get_state() for b in banks),
-            self._tilt,
-            self._beta,
-            self._euler_est.copy(),
-            self._att,
+            tuple(b.get_state() for b in self._banks()),
+            self._state,
+            list(self._euler_est),
         )
 
-    def _restore(self, saved: tuple) -> None:
-        banks = (self.position_filter, self.tilt_filter, self.angle_filter, self.attitude_filter)
-        for b, x in zip(banks, saved[0], strict=True):
+    def _restore(self, saved: tuple[Any, ...]) -> None:
+        for b, x in zip(self._banks(), saved[0], strict=True):
             b.set_state(x)
-        self._tilt, self._beta, self._euler_est, self._att = saved[1:5]
+        self._state, self._euler_est = saved[1], saved[2]

@@ -21,6 +21,8 @@ import numpy as np
 
 from seacue.arrays import FloatArray
 from seacue.compiled.cache import lazy_compiled
+from seacue.compiled.ops import CASADI_OPS
+from seacue.platform.legs import leg_lengths
 
 __all__ = ["STEPS", "CompiledFK", "compiled_fk", "sx_lengths"]
 
@@ -36,17 +38,11 @@ def sx_lengths(q: Any, base: Any, plat: Any, h: Any) -> Any:
     :func:`seacue.platform.kinematics.inverse_kinematics`; joints as (3, 6) columns)."""
     import casadi as ca
 
-    cr, sr = ca.cos(q[3]), ca.sin(q[3])
-    cp, sp = ca.cos(q[4]), ca.sin(q[4])
-    cy, sy = ca.cos(q[5]), ca.sin(q[5])
-    rot = ca.vertcat(
-        ca.horzcat(cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
-        ca.horzcat(sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
-        ca.horzcat(-sp, cp * sr, cp * cr),
-    )
-    t = ca.vertcat(q[0], q[1], q[2] - h)
-    v = ca.repmat(t, 1, 6) + rot @ plat - base
-    return ca.sqrt(ca.sum1(v * v)).T
+    def rows(j: Any) -> list[list[Any]]:
+        return [[j[k, i] for k in range(3)] for i in range(6)]
+
+    pose = [q[k] for k in range(6)]
+    return ca.vertcat(*leg_lengths(pose, rows(base), rows(plat), h, CASADI_OPS))
 
 
 def _build() -> Any:

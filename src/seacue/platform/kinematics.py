@@ -32,6 +32,7 @@ sec. 2.2 (Euler ZYX angles and their rate matrix).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -39,8 +40,8 @@ from scipy.linalg import lapack
 
 from seacue.arrays import FloatArray
 from seacue.errors import KinematicsError
-from seacue.frames import euler_to_matrix
 from seacue.platform.geometry import StewartGeometry
+from seacue.platform.legs import leg_lengths, leg_vectors
 
 #: Newton steps of one compiled call (seacue.platform.forward.STEPS).
 _FAST_STEPS = 3
@@ -49,6 +50,8 @@ __all__ = [
     "condition_number",
     "forward_kinematics",
     "inverse_kinematics",
+    "leg_lengths",
+    "leg_vectors",
     "length_jacobian",
 ]
 
@@ -62,27 +65,23 @@ def _poses(pose: ArrayLike) -> tuple[FloatArray, bool]:
     raise KinematicsError(f"pose must have shape (6,) or (n, 6), got {q.shape}")
 
 
-def _rotation(roll: float, pitch: float, yaw: float) -> FloatArray:
-    """``Rz Ry Rx`` for one attitude from scalar trigonometry (cheaper than the batch path)."""
-    cr, sr = math.cos(roll), math.sin(roll)
-    cp, sp = math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    return np.array(
-        (
-            (cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
-            (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
-            (-sp, cp * sr, cp * cr),
-        )
-    )
+def _joints(geometry: StewartGeometry) -> tuple[list[list[float]], list[list[float]]]:
+    """The joints as nested lists (cached on the geometry: it is frozen)."""
+    cached = getattr(geometry, "_joint_lists", None)
+    if cached is None:
+        cached = (geometry.base_joints.tolist(), geometry.platform_joints.tolist())
+        object.__setattr__(geometry, "_joint_lists", cached)
+    return cached  # type: ignore[no-any-return]  # set just above
 
 
-def _legs_one(geometry: StewartGeometry, q: FloatArray) -> tuple[FloatArray, FloatArray]:
+def _legs_one(geometry: StewartGeometry, q: Sequence[float]) -> tuple[FloatArray, FloatArray]:
     """Rotated platform joints ``a = R p`` and leg vectors ``v``, both (3, 6), for one pose."""
-    a = _rotation(q[3], q[4], q[5]) @ geometry.platform_joints.T
-    v = a - geometry.base_joints.T
-    v[0] += q[0]
-    v[1] += q[1]
-    v[2] += q[2] - geometry.home_height
+    base, plat = _joints(geometry)
+    v = np.array(leg_vectors(q, base, plat, geometry.home_height)).T
+    a = v + geometry.base_joints.T
+    a[0] -= q[0]
+    a[1] -= q[1]
+    a[2] -= q[2] - geometry.home_height
     return a, v
 
 
@@ -104,19 +103,14 @@ def inverse_kinematics(geometry: StewartGeometry, pose: ArrayLike) -> FloatArray
 
     Notes
     -----
-    The batch path forms the (n, 3, 3) rotations once and the (n, 3, 6) leg vectors with one
-    batched matrix product; a single pose takes a scalar-trigonometry path.
+    :func:`leg_lengths` is the formula: a single pose runs it on floats, a batch on the (n,)
+    columns of the poses with numpy.
     """
     q, single = _poses(pose)
+    base, plat = _joints(geometry)
     if single:
-        _, v = _legs_one(geometry, q[0])
-        return np.sqrt(np.einsum("ij,ij->j", v, v))
-    v = euler_to_matrix(q[:, 3:6]) @ geometry.platform_joints.T  # (n, 3, 6)
-    t = q[:, 0:3].copy()
-    t[:, 2] -= geometry.home_height
-    v += t[:, :, None]
-    v -= geometry.base_joints.T
-    return np.sqrt(np.einsum("nij,nij->nj", v, v))
+        return np.array(leg_lengths(q[0].tolist(), base, plat, geometry.home_height))
+    return np.stack(leg_lengths(list(q.T), base, plat, geometry.home_height, np), axis=1)
 
 
 def _jacobian(a: FloatArray, v: FloatArray, lengths: FloatArray, euler: FloatArray) -> FloatArray:
@@ -143,7 +137,7 @@ def length_jacobian(geometry: StewartGeometry, pose: ArrayLike) -> FloatArray:
     q = np.asarray(pose, dtype=np.float64)
     if q.shape != (6,):
         raise KinematicsError(f"length_jacobian takes one pose of shape (6,), got {q.shape}")
-    a, v = _legs_one(geometry, q)
+    a, v = _legs_one(geometry, q.tolist())
     return _jacobian(a, v, np.sqrt(np.einsum("ij,ij->j", v, v)), q[3:6])
 
 
@@ -222,34 +216,17 @@ def forward_kinematics(
                 return q
             if math.isfinite(res) and res < 1e-3:  # close: go on from there
                 x, y, z, r, p, w = q.tolist()
-    pt = geometry.platform_joints.T
-    bt = geometry.base_joints.T
-    h = geometry.home_height
     # The transposed Jacobian, C-ordered: its .T is the Jacobian in Fortran order, which
     # LAPACK takes without a copy.
     jt = np.empty((6, 6))
     dgesv = lapack.dgesv
-    array, einsum, sqrt = np.array, np.einsum, np.sqrt
+    einsum, sqrt = np.einsum, np.sqrt
     step_tol = 0.1 * math.sqrt(tol)
     residual = math.inf
     for _ in range(max_iter):
-        cr, sr = math.cos(r), math.sin(r)
         cp, sp = math.cos(p), math.sin(p)
         cy, sy = math.cos(w), math.sin(w)
-        a = (
-            array(
-                (
-                    (cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
-                    (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
-                    (-sp, cp * sr, cp * cr),
-                )
-            )
-            @ pt
-        )
-        v = a - bt
-        v[0] += x
-        v[1] += y
-        v[2] += z - h
+        a, v = _legs_one(geometry, (x, y, z, r, p, w))
         ell = sqrt(einsum("ij,ij->j", v, v))
         err = ell - target
         residual = float(np.abs(err).max())

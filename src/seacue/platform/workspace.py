@@ -38,6 +38,7 @@ from seacue.errors import KinematicsError
 from seacue.frames import euler_to_matrix
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import _poses, inverse_kinematics
+from seacue.platform.legs import NUMPY_OPS, rate_limit_step, stroke_use
 
 log = logging.getLogger(__name__)
 
@@ -188,6 +189,26 @@ class Workspace:
             ok &= np.all(ab <= jl.base_max_angle, axis=1)
             ok &= np.all(ap <= jl.platform_max_angle, axis=1)
         return bool(ok[0]) if single else ok
+
+    @property
+    def band(self) -> tuple[float, float]:
+        """The lengths a reachable pose keeps every actuator in [m] (the stroke less the
+        margin)."""
+        return (self._lo, self._hi)
+
+    def stroke_use(self, lengths: ArrayLike) -> float | FloatArray:
+        """How much of the band lengths (6,) or (n, 6) [m] use: the largest excursion from
+        the neutral lengths as a fraction of the travel in that direction (0 at neutral, 1 at
+        an end of :attr:`band`, above 1 outside it); a float for (6,), (n,) for (n, 6).
+        See :func:`seacue.platform.legs.stroke_use`."""
+        ell = np.asarray(lengths, dtype=np.float64)
+        home = self.geometry.home_lengths.tolist()
+        if ell.shape == (6,):
+            return float(stroke_use(ell.tolist(), home, self._lo, self._hi))
+        if ell.ndim != 2 or ell.shape[1] != 6:
+            raise KinematicsError(f"lengths must have shape (6,) or (n, 6), got {ell.shape}")
+        use: FloatArray = stroke_use(list(ell.T), home, self._lo, self._hi, NUMPY_OPS)
+        return use
 
     # -- excursions -----------------------------------------------------------------------------
 
@@ -406,32 +427,19 @@ class ActuatorRateLimiter:
         holds all six actuators (their target becomes their present length): moving the
         others alone would make a pose nobody commanded.
 
-        Written with scalars (it runs every tick; numpy's per-call overhead dominates on six
-        values).
+        The formula is :func:`seacue.platform.legs.rate_limit_step`, on floats (it runs every
+        tick; numpy's per-call overhead dominates on six values).
         """
         tgt = [float(x) for x in np.asarray(target, dtype=np.float64).reshape(6)]
         cur = self.lengths.tolist()
         vel = self.velocity.tolist()
         if not all(math.isfinite(x) for x in tgt):
             tgt = cur
-        lo, hi = self._lo, self._hi
-        dt, a, vmax = self.dt, self.max_acceleration, self.max_velocity
-        adt, adt2 = a * dt, a * dt * dt
-        new = [0.0] * 6
-        for i in range(6):
-            err = min(max(tgt[i], lo), hi) - cur[i]
-            d = abs(err)
-            n = math.floor((math.sqrt(1.0 + 8.0 * d / adt2) - 1.0) / 2.0)
-            if adt2 * n * (n + 1.0) / 2.0 > d:  # guard the floor against round-off
-                n -= 1
-            n = max(n, 0)
-            vb = (d + adt2 * n * (n + 1.0) / 2.0) / ((n + 1.0) * dt)
-            v = min(max(err / dt, -vb), vb)
-            v = min(max(v, vel[i] - adt), vel[i] + adt)
-            v = min(max(v, -vmax), vmax)
-            new[i] = min(max(cur[i] + v * dt, lo), hi)
+        new, new_vel = rate_limit_step(
+            tgt, cur, vel, self._lo, self._hi, self.dt, self.max_acceleration, self.max_velocity
+        )
         out = np.array(new)
-        self.velocity = (out - self.lengths) / dt
+        self.velocity = np.array(new_vel)
         self.lengths = out
         return out.copy()
 

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from seacue.frames import G, cross
+from seacue.frames import G, cross, euler_rotation
 
 __all__ = ["lever_arm_acceleration", "specific_force_at"]
 
@@ -37,17 +37,6 @@ def lever_arm_acceleration(omega: ArrayLike, alpha: ArrayLike, r: ArrayLike) -> 
     """``alpha x r + omega x (omega x r)`` [m/s^2], body axes; shapes (..., 3) broadcast."""
     w = np.asarray(omega, dtype=np.float64)
     return cross(alpha, r) + cross(w, cross(w, r))
-
-
-def _rot(e: list[Any], ops: Any) -> list[list[Any]]:
-    cr, sr = ops.cos(e[0]), ops.sin(e[0])
-    cp, sp = ops.cos(e[1]), ops.sin(e[1])
-    cy, sy = ops.cos(e[2]), ops.sin(e[2])
-    return [
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ]
 
 
 def _cross(a: list[Any], b: list[Any]) -> list[Any]:
@@ -112,7 +101,7 @@ def specific_force_at(model: Any, x: Any, u: Any, p: Any, lever: Any) -> tuple[A
     v_o = ca.vertcat(d[i["x"]], d[i["y"]], -zeta_rate)
     a_o = ca.jtimes(v_o, x, xdot)
     alpha = ca.jtimes(omega, x, xdot)
-    rot = _rot(e, ops)
+    rot = euler_rotation(e[0], e[1], e[2], ops)
     rel = [a_o[0], a_o[1], a_o[2] - G]
     f0 = [sum(rot[k][j] * rel[k] for k in range(3)) for j in range(3)]
     w = [omega[0], omega[1], omega[2]]
