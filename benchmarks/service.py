@@ -58,7 +58,7 @@ from dataclasses import replace
 import numpy as np
 
 from seacue.cueing import ClassicalWashout
-from seacue.cueing.washfast import compiled_washout
+from seacue.cueing.compiled import compiled_washout
 from seacue.link.codec import Phase
 from seacue.link.native import Fault, Feedback, RigState, encode_feedback
 from seacue.platform import StewartGeometry

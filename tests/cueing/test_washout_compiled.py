@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from seacue.cueing.classical import ClassicalWashout
-from seacue.cueing.presets import CLASSICAL_PRESETS
 from seacue.cueing.compiled import compiled_washout
+from seacue.cueing.presets import CLASSICAL_PRESETS
 from seacue.frames import G
 from seacue.ship import CARGO_160, LinearSeakeeping, WaveComponents
 

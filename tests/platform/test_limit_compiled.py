@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from seacue.platform import StewartGeometry
+from seacue.platform.compiled import compiled_limit
 from seacue.platform.kinematics import inverse_kinematics
-from seacue.platform.limitfast import compiled_limit
 from seacue.platform.workspace import ActuatorRateLimiter
 
 GEOM = StewartGeometry.default()

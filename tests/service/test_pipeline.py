@@ -156,8 +156,8 @@ def test_compiled_limit_path_sends_what_the_python_path_sends(service_tools):
         link = service_tools.InProcessRig()
         runner = ServiceRunner(cfg, transport=link)
         if not compiled:
-            runner._fast = None
-        elif runner._fast is None:
+            runner.chain.compiled = False
+        elif not runner.chain.compiled:
             return None
         runner.washout = Loud(runner.washout)
         runner.session.request_engage()

@@ -31,9 +31,10 @@ An exception anywhere in a tick fades to neutral from the last safe setpoint and
 (:meth:`ServiceRunner.run`); docs/safety.md is the whole safety model.
 
 Steps 3 and 4 run compiled where a C compiler is available: the washout step
-(:mod:`seacue.cueing.washfast`) and inverse kinematics with the rate limiter
-(:mod:`seacue.platform.limitfast`), the same formulas as the Python blocks (tests compare
-them); the pose limiter, resets and anything non-finite take the Python path.
+(:mod:`seacue.cueing.compiled`) and, inside the limit chain
+(:class:`~seacue.platform.chain.LimitChain`), inverse kinematics with the rate limiter
+(:mod:`seacue.platform.compiled`), generated from the formulas the Python blocks run (tests
+compare them); the pose limiter, resets and anything non-finite take the Python path.
 
 Lost packets show in two counters: ``feedback_missing_ticks`` (ticks without any feedback)
 and ``link_gaps`` (commands the rig's feedback sequence skipped: commands lost on the way out,
@@ -48,7 +49,6 @@ where ``r`` resets the latch and ``e`` engages again.
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import math
 import os
@@ -62,15 +62,13 @@ import numpy as np
 
 from seacue.arrays import FloatArray
 from seacue.cueing.classical import ClassicalWashout
-from seacue.cueing.washfast import CompiledWashout, compiled_washout
-from seacue.errors import ConfigError, KinematicsError
+from seacue.cueing.compiled import CompiledWashout, compiled_washout
+from seacue.errors import ConfigError
 from seacue.link.codec import Phase, RigCodec, RigSession, RigStatus, Setpoint, StatusState
 from seacue.link.transport import RigTransport, open_transport
-from seacue.platform.gate import FollowingMonitor, MotionGate
+from seacue.platform.chain import LimitChain
+from seacue.platform.gate import FollowingMonitor
 from seacue.platform.geometry import StewartGeometry
-from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
-from seacue.platform.limitfast import compiled_limit
-from seacue.platform.workspace import ActuatorRateLimiter, Workspace
 from seacue.service.config import ServiceConfig
 from seacue.service.iothread import ThreadedSender
 from seacue.service.scheduler import FixedRateScheduler
@@ -236,30 +234,23 @@ class ServiceRunner:
                 f"(after limits.stroke_margin_m): the neutral lengths {home.round(4).tolist()} "
                 "do not fit (check the template value_range and the [rig] stroke)"
             )
-        self._band_geometry = dataclasses.replace(g, stroke=(lo, hi))
-        box = getattr(self.codec, "pose_box", None)
-        if box is not None:
-            # 1 % inside the envelope: the rate limiter and float32 never carry a pose out.
-            width = box[:, 1] - box[:, 0]
-            box = np.column_stack([box[:, 0] + 0.01 * width, box[:, 1] - 0.01 * width])
-        self._box: FloatArray | None = box
-        self.workspace = Workspace(self._band_geometry)
-        self.rate_limiter = ActuatorRateLimiter(self._band_geometry, self.dt)
-        self._fast = compiled_limit(g, self.rate_limiter, lo, hi)
-        self._pose_codec = cfg.link.protocol == "moog" and cfg.moog.mode == "dof"
-        if self._pose_codec:
-            from seacue.platform.forward import compiled_fk
-
-            compiled_fk(g)  # load the compiled FK now, not inside the real-time loop
-        # The gate checks the values as the rig reads them against the stroke and what the
-        # codec carries (the margin is the limiter's; quantisation may use part of it).
-        self.gate = MotionGate(
+        # The limits and the last gate; the gate checks the values as the rig reads them
+        # against the stroke and what the codec carries (the margin is the limiter's;
+        # quantisation may use part of it).
+        self.chain = LimitChain(
             g,
             self.dt,
-            band=(wire_lo, wire_hi),
+            (lo, hi),
+            gate_band=(wire_lo, wire_hi),
+            pose_box=getattr(self.codec, "pose_box", None),
+            pose_limiter=cfg.limits.pose_limiter,
+            rate_limiter=cfg.limits.rate_limiter,
+            pose_output=cfg.link.protocol == "moog" and cfg.moog.mode == "dof",
             resolution=float(getattr(self.codec, "resolution", 0.0)),
             dof_rate_max=getattr(self.codec, "dof_rate_max", None),
         )
+        self.gate = self.chain.gate
+        self._box: FloatArray | None = self.chain.pose_box
         following = None
         if self.codec.has_feedback:
             following = FollowingMonitor(
@@ -299,9 +290,6 @@ class ServiceRunner:
         capacity = round(max(cfg.duration_s, 60.0) * cfg.rate_hz) + 1
         self.scheduler = FixedRateScheduler(cfg.rate_hz, min(capacity, 10_000_000))
         self._lo, self._hi = lo, hi
-        self._home = home
-        self._up = self._hi - self._home
-        self._down = self._home - self._lo
         self._neutral = Setpoint.neutral(g)
         self._last_safe = self._neutral
         self._fade = _Fade()
@@ -455,70 +443,19 @@ class ServiceRunner:
         return gain * pose
 
     def _limit(self, pose: FloatArray) -> Setpoint:
-        """Workspace limiter, IK, rate limiter, and the final gate.
-
-        The setpoint's pose is the limited pose before the actuator rate limiter; where the
-        rate limiter changes the lengths, the pose is recomputed from them by forward
-        kinematics only for codecs that send poses (Moog DOF mode): for the others the lengths
-        are what goes on the wire and the pose is for telemetry.
-        """
-        lim = self.cfg.limits
-        fast = self._fast
-        box = self._box
-        if box is not None and math.isfinite(float(pose.sum())):
-            boxed = np.clip(pose, box[:, 0], box[:, 1])
-            if not np.array_equal(boxed, pose):
-                self.stats.limited_ticks += 1
-                pose = boxed
-        if (
-            fast is not None
-            and lim.rate_limiter
-            and self.session.phase is Phase.RUNNING
-            and math.isfinite(float(pose.sum()))
-        ):
-            # The compiled IK and rate limiter (seacue.platform.limitfast): the same formulas
-            # in one call, used when the pose needs no limiting; anything else below.
-            rl = self.rate_limiter
-            fast(pose, rl.lengths, rl.velocity)
-            lo_l, hi_l, lo_n, hi_n, change, use = fast.info.tolist()
-            lo, hi = self._lo, self._hi
-            inside = lo_l >= lo and hi_l <= hi and lo_n >= lo and hi_n <= hi  # False for NaN
-            if inside and not (self._pose_codec and change > 1e-9):
-                rl.lengths = fast.limited.copy()
-                rl.velocity = fast.velocity.copy()
-                if change > 1e-9:
-                    self.stats.rate_limited_ticks += 1
-                sp = Setpoint(pose, rl.lengths)  # (Setpoint keeps its own copies)
-                self._last_safe = sp
-                self._use = use
-                return sp
-        self._use = -1.0
-        lengths = inverse_kinematics(self.geometry, pose)
-        lo, hi = self._lo, self._hi
-        if lim.pose_limiter and not (lengths.min() >= lo and lengths.max() <= hi):
-            # (NaN compares false: a non-finite pose is limited to neutral.)
-            pose, _scale = self.workspace.limit(pose)
-            self.stats.limited_ticks += 1
-            lengths = inverse_kinematics(self.geometry, pose)
-        if lim.rate_limiter:
-            if self.session.phase is not Phase.RUNNING:
-                self.rate_limiter.reset(lengths)  # starts from where the rig is sent now
-            limited_l = self.rate_limiter.step(lengths)
-            if float(np.max(np.abs(limited_l - lengths))) > 1e-9:
-                self.stats.rate_limited_ticks += 1
-                if self._pose_codec:
-                    try:
-                        pose = forward_kinematics(self.geometry, limited_l, guess=pose)
-                    except KinematicsError:
-                        pose = np.full(6, np.nan)  # caught by the gate below
-            lengths = limited_l
-        if not (math.isfinite(float(lengths.sum())) and math.isfinite(float(pose.sum()))):
-            return self._hold("nonfinite")
-        if lengths.min() < lo or lengths.max() > hi:
-            return self._hold("out_of_stroke")
-        sp = Setpoint(pose, lengths)
-        self._last_safe = sp
-        return sp
+        """The limit chain (pose box, pose limiter, IK, rate limiter, the hold check), its
+        facts counted. The setpoint's pose is the limited pose before the actuator rate
+        limiter; where the rate limiter changes the lengths, the pose is recomputed from them
+        by forward kinematics only for codecs that send poses (Moog DOF mode): for the others
+        the lengths are what goes on the wire and the pose is for telemetry."""
+        r = self.chain.step(pose, running=self.session.phase is Phase.RUNNING)
+        self.stats.limited_ticks += r.pose_limited
+        self.stats.rate_limited_ticks += r.rate_limited
+        self._use = r.stroke_use
+        if r.held:
+            return self._hold(r.held)
+        self._last_safe = r.setpoint
+        return r.setpoint
 
     def _hold(self, reason: str) -> Setpoint:
         self.stats.held_unsafe[reason] += 1
@@ -538,10 +475,7 @@ class ServiceRunner:
     def _resync(self) -> Setpoint:
         """The session sent something other than the live setpoint (a codec refusal, the
         gate): the limiter chain restarts from what was actually sent."""
-        gate = self.gate
-        rl = self.rate_limiter
-        rl.lengths = np.clip(gate.lengths, self._lo, self._hi)
-        rl.velocity = gate.velocity.copy()
+        self.chain.resync(self.session.sent)
         self._last_safe = self.session.sent
         return self.session.sent
 
@@ -585,16 +519,7 @@ class ServiceRunner:
         l_min, l_max = float(sp.lengths.min()), float(sp.lengths.max())
         self.stats.min_length = min(self.stats.min_length, l_min)
         self.stats.max_length = max(self.stats.max_length, l_max)
-        use = self._use  # from the compiled step, or:
-        if use < 0.0 or self.session.resync:
-            use = float(
-                np.max(
-                    np.maximum(
-                        (sp.lengths - self._home) / self._up,
-                        (self._home - sp.lengths) / self._down,
-                    )
-                )
-            )
+        use = self.chain.stroke_use(sp.lengths) if self.session.resync else self._use
         self.stats.max_stroke_use = max(self.stats.max_stroke_use, use)
         self._use = use
         return sp

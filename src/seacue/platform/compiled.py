@@ -1,19 +1,19 @@
-"""Inverse kinematics and the actuator rate limiter compiled to C, for the real-time tick.
+"""Inverse kinematics, the actuator rate limiter and the stroke use compiled to C, for the
+real-time tick.
 
-One call does what :func:`seacue.platform.kinematics.inverse_kinematics` and
-:meth:`seacue.platform.workspace.ActuatorRateLimiter.step` do for one pose, with the same
-formulas written once as a CasADi SX graph (lengths
-``l_i = || [x, y, z - h] + R(q) p_i - b_i ||``; per actuator the braking-distance speed bound,
-then the acceleration and velocity limits, then the band ``[lo, hi]``), plus what the service
-reads from them (the lengths' extremes, the largest change the limiter made, the stroke use).
-The rig's joints, home height and limits are inputs, so one library serves every geometry;
-it is compiled and cached by :func:`seacue.compiled.cache.compile_casadi`.
+One call does what :func:`seacue.platform.kinematics.inverse_kinematics`,
+:meth:`seacue.platform.workspace.ActuatorRateLimiter.step` and
+:meth:`seacue.platform.workspace.Workspace.stroke_use` do for one pose: the C is generated
+from the same functions (:func:`~seacue.platform.legs.leg_lengths`,
+:func:`~seacue.platform.legs.rate_limit_step`, :func:`~seacue.platform.legs.stroke_use`)
+evaluated over CasADi's ``ops`` backend, plus the lengths' extremes and the largest change the
+limiter made. The rig's joints, home height, band, limits and sample time are run-time inputs,
+so one library serves every geometry and rate; it is compiled once per machine and cached by
+:func:`seacue.compiled.cache.compile_casadi`.
 
-It is a pure function of the pose and the limiter's state: the caller commits the new state.
-The Python blocks stay the reference (the tests compare the two) and the path for everything
-unusual: the service uses this one only for a finite pose whose lengths are inside the band,
-while the rig runs (the pose limiter, resets and non-finite poses go through the Python code).
-Without a C compiler it is not used.
+It is a pure function of the pose and the limiter's state: the caller commits the new state
+(:class:`seacue.platform.chain.LimitChain` does, for a finite pose whose lengths are inside
+the band, while the rig runs). Without a C compiler it is not used.
 """
 
 from __future__ import annotations
@@ -24,7 +24,8 @@ import numpy as np
 
 from seacue.arrays import FloatArray
 from seacue.compiled.cache import lazy_compiled
-from seacue.platform.forward import sx_lengths
+from seacue.compiled.ops import CASADI_OPS
+from seacue.platform.legs import leg_lengths, rate_limit_step, stroke_use
 
 __all__ = ["CompiledLimit", "compiled_limit"]
 
@@ -42,29 +43,28 @@ def _build() -> Any:
     home = ca.SX.sym("home", 6)
     h, lo, hi, dt, amax, vmax = (c[i] for i in range(6))
 
-    raw = sx_lengths(q, base, plat, h)
+    def rows(j: Any) -> list[list[Any]]:
+        return [[j[k, i] for k in range(3)] for i in range(6)]
 
-    # ActuatorRateLimiter.step, element by element.
-    adt, adt2 = amax * dt, amax * dt * dt
-    err = ca.fmin(ca.fmax(raw, lo), hi) - cur
-    d = ca.fabs(err)
-    n = ca.floor((ca.sqrt(1.0 + 8.0 * d / adt2) - 1.0) / 2.0)
-    n = ca.if_else(adt2 * n * (n + 1.0) / 2.0 > d, n - 1.0, n)
-    n = ca.fmax(n, 0.0)
-    vb = (d + adt2 * n * (n + 1.0) / 2.0) / ((n + 1.0) * dt)
-    w = ca.fmin(ca.fmax(err / dt, -vb), vb)
-    w = ca.fmin(ca.fmax(w, vel - adt), vel + adt)
-    w = ca.fmin(ca.fmax(w, -vmax), vmax)
-    new = ca.fmin(ca.fmax(cur + w * dt, lo), hi)
-    new_vel = (new - cur) / dt
-    use = ca.mmax(ca.fmax((new - home) / (hi - home), (home - new) / (home - lo)))
+    def col(v: Any) -> list[Any]:
+        return [v[i] for i in range(6)]
+
+    raw = leg_lengths(col(q), rows(base), rows(plat), h, CASADI_OPS)
+    new, new_vel = rate_limit_step(raw, col(cur), col(vel), lo, hi, dt, amax, vmax, CASADI_OPS)
+    use = stroke_use(new, col(home), lo, hi, CASADI_OPS)
+    raw_v, new_v = ca.vertcat(*raw), ca.vertcat(*new)
     info = ca.vertcat(
-        ca.mmin(raw), ca.mmax(raw), ca.mmin(new), ca.mmax(new), ca.mmax(ca.fabs(new - raw)), use
+        ca.mmin(raw_v),
+        ca.mmax(raw_v),
+        ca.mmin(new_v),
+        ca.mmax(new_v),
+        ca.mmax(ca.fabs(new_v - raw_v)),
+        use,
     )
     return ca.Function(
         "seacue_limit_step",
         [q, cur, vel, base, plat, c, home],
-        [ca.cse(raw), ca.cse(new), ca.cse(new_vel), ca.cse(info)],
+        [ca.cse(raw_v), ca.cse(new_v), ca.cse(ca.vertcat(*new_vel)), ca.cse(info)],
         ["pose", "cur", "vel", "base", "plat", "consts", "home"],
         ["lengths", "limited", "velocity", "info"],
     )
