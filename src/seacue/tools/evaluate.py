@@ -2,7 +2,8 @@
 
 :func:`evaluate_washout` runs a washout over a :class:`~seacue.motion.VehicleMotion`, turns the
 poses into actuator lengths with the rig's inverse kinematics, and reports the perceived-motion
-metrics of :func:`seacue.vestibular.perceived_error` beside :func:`workspace_use`.
+metrics of :func:`seacue.vestibular.perceived_error` beside :func:`workspace_use`; given a
+:class:`~seacue.platform.chain.LimitChain`, also what the rig's limits would make of the poses.
 """
 
 from __future__ import annotations
@@ -14,8 +15,10 @@ from numpy.typing import ArrayLike
 
 from seacue.arrays import FloatArray
 from seacue.motion import PlatformPose, VehicleMotion
+from seacue.platform.chain import LimitChain
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import inverse_kinematics
+from seacue.platform.workspace import Workspace
 from seacue.vestibular.perception import perceived_error
 from seacue.vestibular.thresholds import REID_NAHON_1985, Thresholds
 
@@ -42,11 +45,7 @@ def workspace_use(geometry: StewartGeometry, poses: ArrayLike) -> dict[str, Any]
     """
     q = np.asarray(poses, dtype=np.float64)
     lengths = inverse_kinematics(geometry, q)
-    home = geometry.home_lengths
-    lo, hi = geometry.stroke
-    up = (lengths - home) / (hi - home)
-    down = (home - lengths) / (home - lo)
-    use = np.max(np.maximum(up, down), axis=1)
+    use = np.asarray(Workspace(geometry).stroke_use(lengths))
     return {
         "stroke_use": float(use.max()),
         "stroke_use_p99": float(np.percentile(use, 99)),
@@ -61,17 +60,32 @@ def evaluate_washout(
     geometry: StewartGeometry,
     thresholds: Thresholds = REID_NAHON_1985,
     skip_s: float = 0.0,
+    limits: LimitChain | None = None,
 ) -> dict[str, Any]:
     """Run ``washout`` over ``motion`` and report perception and workspace metrics.
 
     Returns a dict with ``perception`` (see :class:`~seacue.vestibular.PerceptionReport`) and
-    ``workspace`` (see :func:`workspace_use`), and the poses under ``poses`` (n, 6).
+    ``workspace`` (see :func:`workspace_use`), and the poses under ``poses`` (n, 6). With
+    ``limits`` (a chain for ``geometry`` at the motion's sample time, run from its reset
+    state as the rig runs), also ``limits``: ``stroke_use`` (the largest, in the chain's band),
+    and the shares of samples ``pose_limited_share``, ``rate_limited_share`` and
+    ``held_share``.
     """
     poses = washout.run(motion.f_body, motion.omega_body, motion.euler)
     report = perceived_error(motion, PlatformPose(motion.t, poses), thresholds, skip_s=skip_s)
     keep = motion.t >= motion.t[0] + skip_s
-    return {
+    out: dict[str, Any] = {
         "perception": report.as_dict(),
         "workspace": workspace_use(geometry, poses[keep]),
         "poses": poses,
     }
+    if limits is not None:
+        limits.reset()
+        r = limits.run(poses)
+        out["limits"] = {
+            "stroke_use": float(r.stroke_use[keep].max()),
+            "pose_limited_share": float(np.mean(r.pose_limited[keep])),
+            "rate_limited_share": float(np.mean(r.rate_limited[keep])),
+            "held_share": float(np.mean(np.array([h != "" for h in r.held])[keep])),
+        }
+    return out
