@@ -172,7 +172,7 @@ def _soft(limit: Any, gain: Any, x: Any, ops: Any) -> Any:
 
 
 def washout_front(
-    c: WashoutCoefficients, f: Sequence[Any], w: Sequence[Any], e: Sequence[Any] | None, ops: Any
+    c: WashoutCoefficients, f: Any, w: Any, e: Any | None, ops: Any
 ) -> tuple[list[Any], list[Any], list[Any]]:
     """Steps 1-2 of the module notes: the residual specific force ``df`` (against the gravity
     of the vehicle attitude ``e`` with the attitude channel, ``e = None`` without it), its
@@ -188,7 +188,7 @@ def washout_front(
     return df_s, ws, tilt_in
 
 
-def washout_attitude(c: WashoutCoefficients, washed: Sequence[Any], ops: Any) -> list[Any]:
+def washout_attitude(c: WashoutCoefficients, washed: Any, ops: Any) -> list[Any]:
     """Step 3: the soft limit of the washed-out vehicle roll and pitch [rad]."""
     return [_soft(c.attitude_limit[k], c.attitude_scale[k], washed[k], ops) for k in range(2)]
 
@@ -200,10 +200,10 @@ CoupledState = tuple[Any, Any, Any, Any, Any, Any, Any]
 
 def washout_coupled(
     c: WashoutCoefficients,
-    df_s: Sequence[Any],
-    ws: Sequence[Any],
-    lp: Sequence[Any],
-    att: Sequence[Any],
+    df_s: Any,
+    ws: Any,
+    lp: Any,
+    att: Any,
     state: CoupledState,
     position: Callable[[list[Any]], Any],
     angle: Callable[[list[Any]], Any],

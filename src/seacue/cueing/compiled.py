@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from seacue.arrays import FloatArray
+from seacue.compiled.buffers import view
 from seacue.compiled.cache import lazy_compiled
 from seacue.compiled.ops import CASADI_OPS
 from seacue.cueing.classical import (
@@ -68,7 +69,7 @@ def _pattern(sizes: tuple[int, ...]) -> tuple[list[int], list[int]]:
     """Rows and columns (column-major order) of the block pattern of a bank's step matrix
     ``[[A, B], [C, D]]``: per channel the square block over its states and its input/output."""
     n = sum(sizes)
-    cells = set()
+    cells: set[tuple[int, int]] = set()
     i = 0
     for j, m in enumerate(sizes):
         idx = [*range(i, i + m), n + j]
@@ -123,7 +124,7 @@ def _build(structure: Structure) -> Any:
         steppers.append(step)
     pos_step, tilt_step, ang_step, att_step = steppers
     tail = [s[n_filter + j] for j in range(_N_TAIL)]
-    state = tuple(tail[0:7])
+    state = (tail[0], tail[1], tail[2], tail[3], tail[4], tail[5], tail[6])
     e_est = tail[7:10]
     wl = [w[k] for k in range(3)]
     att: list[Any] = [0.0, 0.0]
@@ -170,9 +171,9 @@ class CompiledWashout:
         self._s_next = np.zeros(n_state)
         self._buf, self._eval = function.buffer()
         for k, a in enumerate((self._f, self._w, self._e, self._has_e, self._s, self._p)):
-            self._buf.set_arg(k, memoryview(a))
-        self._buf.set_res(0, memoryview(self._pose))
-        self._buf.set_res(1, memoryview(self._s_next))
+            self._buf.set_arg(k, view(a))
+        self._buf.set_res(0, view(self._pose))
+        self._buf.set_res(1, view(self._s_next))
 
     def reset(self) -> None:
         """Neutral pose, every state zero (as :meth:`ClassicalWashout.reset`)."""

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from seacue.arrays import FloatArray
+from seacue.compiled.buffers import view
 from seacue.compiled.cache import lazy_compiled
 from seacue.compiled.ops import CASADI_OPS
 from seacue.platform.legs import leg_lengths, rate_limit_step, stroke_use
@@ -104,9 +105,9 @@ class CompiledLimit:
         self._keep = (base, plat, consts, home)
         self._buf, self._eval = function.buffer()
         for i, a in enumerate((self.pose, self.cur, self.vel, base, plat, consts, home)):
-            self._buf.set_arg(i, memoryview(a))
+            self._buf.set_arg(i, view(a))
         for i, a in enumerate((self.lengths, self.limited, self.velocity, self.info)):
-            self._buf.set_res(i, memoryview(a))
+            self._buf.set_res(i, view(a))
 
     def __call__(self, pose: FloatArray, cur: FloatArray, vel: FloatArray) -> None:
         """Evaluate for ``pose`` from the limiter state ``cur``, ``vel`` (results in place)."""

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from seacue.arrays import FloatArray
+from seacue.compiled.buffers import view
 from seacue.compiled.cache import lazy_compiled
 from seacue.compiled.ops import CASADI_OPS
 from seacue.platform.legs import leg_lengths
@@ -85,9 +86,9 @@ class CompiledFK:
         self._res = np.zeros(1)
         self._buf, self._eval = function.buffer()
         for i, a in enumerate((self._lengths, self._guess, self._base, self._plat, self._h)):
-            self._buf.set_arg(i, memoryview(a))
-        self._buf.set_res(0, memoryview(self._pose))
-        self._buf.set_res(1, memoryview(self._res))
+            self._buf.set_arg(i, view(a))
+        self._buf.set_res(0, view(self._pose))
+        self._buf.set_res(1, view(self._res))
 
     def __call__(self, lengths: FloatArray, guess: FloatArray) -> tuple[FloatArray, float]:
         """``STEPS`` Newton steps from ``guess``: the pose (a new array) and its residual [m]."""
@@ -105,8 +106,8 @@ def compiled_fk(geometry: Any) -> CompiledFK | None:
     """
     bound = getattr(geometry, "_fkfast", None)
     if bound is not None:
-        return bound or None
+        return bound if isinstance(bound, CompiledFK) else None
     fn = lazy_compiled("fk", _build, "the forward kinematics")
-    inst: CompiledFK | bool = CompiledFK(fn, geometry) if fn is not None else False
-    object.__setattr__(geometry, "_fkfast", inst)
-    return inst or None
+    inst = CompiledFK(fn, geometry) if fn is not None else None
+    object.__setattr__(geometry, "_fkfast", False if inst is None else inst)
+    return inst

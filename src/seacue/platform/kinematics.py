@@ -71,7 +71,7 @@ def _joints(geometry: StewartGeometry) -> tuple[list[list[float]], list[list[flo
     if cached is None:
         cached = (geometry.base_joints.tolist(), geometry.platform_joints.tolist())
         object.__setattr__(geometry, "_joint_lists", cached)
-    return cached  # type: ignore[no-any-return]  # set just above
+    return cached
 
 
 def _legs_one(geometry: StewartGeometry, q: Sequence[float]) -> tuple[FloatArray, FloatArray]:

@@ -295,7 +295,8 @@ class Workspace:
         steps = np.arange(1, k + 1) / k  # fractions of the interval, the last is hi
         while width > tol:
             s = lo[:, None] + width * steps[None, :]  # (n, k)
-            good = self.reachable((qt[:, None, :] * s[:, :, None]).reshape(-1, 6)).reshape(n, k)
+            good = np.asarray(self.reachable((qt[:, None, :] * s[:, :, None]).reshape(-1, 6)))
+            good = good.reshape(n, k)
             # First unreachable scale along the ray (hi is unreachable, so there is one).
             first = np.argmin(good, axis=1)
             lo = lo + width * first / k
