@@ -151,3 +151,17 @@ def test_shape_errors_name_the_problem():
         frames.euler_to_matrix([1.0, 2.0])
     with pytest.raises(ValueError, match="rotation must have shape"):
         frames.euler_from_matrix(np.eye(2))
+
+
+def test_euler_rotation_on_floats_equals_the_vectorised_matrix():
+    """The one rotation formula on floats (MATH_OPS) and on arrays (numpy, as
+    euler_to_matrix runs it): the same numbers to 1e-15, and an orthonormal matrix."""
+    from seacue.frames import euler_rotation
+
+    rng = np.random.default_rng(11)
+    e = rng.uniform(-1.5, 1.5, (50, 3))
+    batch = frames.euler_to_matrix(e)
+    for k in range(50):
+        one = np.array(euler_rotation(*e[k].tolist()))
+        np.testing.assert_allclose(one, batch[k], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(one @ one.T, np.eye(3), rtol=0, atol=1e-14)

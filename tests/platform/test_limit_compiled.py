@@ -66,3 +66,13 @@ def test_compiled_step_keeps_inside_the_band(fast_and_limiter):
         assert fast.limited.min() >= lo and fast.limited.max() <= hi
         rl.lengths, rl.velocity = fast.limited.copy(), fast.velocity.copy()
     np.testing.assert_allclose(fast.limited, hi, atol=1e-12)  # parked against the band's end
+
+
+def test_batch_inverse_kinematics_equals_the_single_pose_path():
+    """The leg-length formula on floats (one pose) and on numpy columns (a batch): equal to
+    1e-15 m."""
+    rng = np.random.default_rng(5)
+    poses = rng.uniform(-1.0, 1.0, (40, 6)) * np.array([0.1, 0.1, 0.1, 0.2, 0.2, 0.2])
+    batch = inverse_kinematics(GEOM, poses)
+    for k in range(40):
+        np.testing.assert_allclose(inverse_kinematics(GEOM, poses[k]), batch[k], atol=1e-15)

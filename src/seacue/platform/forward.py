@@ -104,10 +104,10 @@ def compiled_fk(geometry: Any) -> CompiledFK | None:
     The library is built on first use (a second or two, once per machine); a geometry's
     bound instance is cached on the geometry object.
     """
-    bound = getattr(geometry, "_fkfast", None)
+    bound = getattr(geometry, "_compiled_fk", None)
     if bound is not None:
         return bound if isinstance(bound, CompiledFK) else None
     fn = lazy_compiled("fk", _build, "the forward kinematics")
     inst = CompiledFK(fn, geometry) if fn is not None else None
-    object.__setattr__(geometry, "_fkfast", False if inst is None else inst)
+    object.__setattr__(geometry, "_compiled_fk", False if inst is None else inst)
     return inst
