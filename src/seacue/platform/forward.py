@@ -20,7 +20,10 @@ from typing import Any
 import numpy as np
 
 from seacue.arrays import FloatArray
+from seacue.compiled.buffers import view
 from seacue.compiled.cache import lazy_compiled
+from seacue.compiled.ops import CASADI_OPS
+from seacue.platform.legs import leg_lengths
 
 __all__ = ["STEPS", "CompiledFK", "compiled_fk", "sx_lengths"]
 
@@ -36,17 +39,11 @@ def sx_lengths(q: Any, base: Any, plat: Any, h: Any) -> Any:
     :func:`seacue.platform.kinematics.inverse_kinematics`; joints as (3, 6) columns)."""
     import casadi as ca
 
-    cr, sr = ca.cos(q[3]), ca.sin(q[3])
-    cp, sp = ca.cos(q[4]), ca.sin(q[4])
-    cy, sy = ca.cos(q[5]), ca.sin(q[5])
-    rot = ca.vertcat(
-        ca.horzcat(cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
-        ca.horzcat(sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
-        ca.horzcat(-sp, cp * sr, cp * cr),
-    )
-    t = ca.vertcat(q[0], q[1], q[2] - h)
-    v = ca.repmat(t, 1, 6) + rot @ plat - base
-    return ca.sqrt(ca.sum1(v * v)).T
+    def rows(j: Any) -> list[list[Any]]:
+        return [[j[k, i] for k in range(3)] for i in range(6)]
+
+    pose = [q[k] for k in range(6)]
+    return ca.vertcat(*leg_lengths(pose, rows(base), rows(plat), h, CASADI_OPS))
 
 
 def _build() -> Any:
@@ -89,9 +86,9 @@ class CompiledFK:
         self._res = np.zeros(1)
         self._buf, self._eval = function.buffer()
         for i, a in enumerate((self._lengths, self._guess, self._base, self._plat, self._h)):
-            self._buf.set_arg(i, memoryview(a))
-        self._buf.set_res(0, memoryview(self._pose))
-        self._buf.set_res(1, memoryview(self._res))
+            self._buf.set_arg(i, view(a))
+        self._buf.set_res(0, view(self._pose))
+        self._buf.set_res(1, view(self._res))
 
     def __call__(self, lengths: FloatArray, guess: FloatArray) -> tuple[FloatArray, float]:
         """``STEPS`` Newton steps from ``guess``: the pose (a new array) and its residual [m]."""
@@ -107,10 +104,10 @@ def compiled_fk(geometry: Any) -> CompiledFK | None:
     The library is built on first use (a second or two, once per machine); a geometry's
     bound instance is cached on the geometry object.
     """
-    bound = getattr(geometry, "_fkfast", None)
+    bound = getattr(geometry, "_compiled_fk", None)
     if bound is not None:
-        return bound or None
+        return bound if isinstance(bound, CompiledFK) else None
     fn = lazy_compiled("fk", _build, "the forward kinematics")
-    inst: CompiledFK | bool = CompiledFK(fn, geometry) if fn is not None else False
-    object.__setattr__(geometry, "_fkfast", inst)
-    return inst or None
+    inst = CompiledFK(fn, geometry) if fn is not None else None
+    object.__setattr__(geometry, "_compiled_fk", False if inst is None else inst)
+    return inst
