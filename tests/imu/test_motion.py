@@ -12,12 +12,8 @@ import pytest
 from seacue.errors import MotionDataError
 from seacue.frames import euler_to_matrix
 from seacue.imu import ImuLog, Mounting, read_imu_log, to_vehicle_motion
-from seacue.imu.motion import (
-    axis_matrix,
-    resample_uniform,
-    to_vehicle_motion_with_report,
-    world_matrix,
-)
+from seacue.imu.motion import resample_uniform, to_vehicle_motion_with_report
+from seacue.imu.mounting import axis_matrix, world_matrix
 from seacue.motion import VehicleMotion
 
 DATA = Path(__file__).resolve().parents[1] / "data"

@@ -27,7 +27,7 @@ _WHERE = {
     "ImuLog": "seacue.imu.log",
     "imu_info": "seacue.imu.readers",
     "read_imu_log": "seacue.imu.readers",
-    "Mounting": "seacue.imu.motion",
+    "Mounting": "seacue.imu.mounting",
     "to_vehicle_motion": "seacue.imu.motion",
     "to_vehicle_motion_with_report": "seacue.imu.motion",
 }
