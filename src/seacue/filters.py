@@ -8,7 +8,7 @@ closed form). :class:`FilterBank` discretises one such filter per channel with t
 - :meth:`FilterBank.step` advances one sample with a block-diagonal state-space model
   (two small matrix-vector products, no allocation of large objects);
 - :meth:`FilterBank.run` filters a whole series from the reset state with
-  :func:`scipy.signal.sosfilt` (second-order sections).
+  :func:`scipy.signal.sosfilt` (second-order sections; imported there, for offline use).
 
 Both realise the same cascade of second-order sections (direct form II transposed), so a loop of
 ``step`` equals ``run`` to round-off.
@@ -18,7 +18,14 @@ is applied to each root (``z = (1 + s dt/2) / (1 - s dt/2)``), which is exact, w
 polynomial route must find the roots of a discrete denominator whose poles crowd near
 ``z = 1`` at high sample rates (a 0.125 rad/s break at 500 Hz puts a pole at 0.99975), where
 root finding loses digits. The result is the same transfer function as
-``control.c2d(sys, dt, method="tustin")``; a test checks the two frequency responses agree.
+``control.c2d(sys, dt, method="tustin")``; a test checks the two agree.
+
+The discretisation and the pairing into sections are plain numpy (:func:`tustin_zpk`,
+:func:`zpk_to_sos`: the rules of :func:`scipy.signal.bilinear_zpk` and of
+:func:`scipy.signal.zpk2sos` with ``pairing="nearest"``, and a test checks the sections equal
+scipy's), so building a filter bank imports neither python-control nor :mod:`scipy.signal`.
+Those take seconds to import and are design-time tools here: python-control is imported only
+by :meth:`ContinuousFilter.tf` and :meth:`FilterBank.transfer_functions`.
 
 References
 ----------
@@ -31,14 +38,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
-import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
 from seacue.arrays import FloatArray
 from seacue.errors import SeacueError
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = [
     "ContinuousFilter",
@@ -46,6 +55,8 @@ __all__ = [
     "first_order_highpass",
     "second_order_highpass",
     "second_order_lowpass",
+    "tustin_zpk",
+    "zpk_to_sos",
 ]
 
 
@@ -88,7 +99,10 @@ class ContinuousFilter:
         return ContinuousFilter(tuple(zeros), self.poles, self.gain)
 
     def tf(self) -> control.TransferFunction:
-        """The filter as a python-control transfer function."""
+        """The filter as a python-control transfer function (design and analysis only; imports
+        python-control)."""
+        import control
+
         num = np.real_if_close(self.gain * np.poly(np.array(self.zeros, dtype=complex)))
         den = np.real_if_close(np.poly(np.array(self.poles, dtype=complex)))
         return control.tf(np.real(num).tolist(), np.real(den).tolist())
@@ -107,13 +121,128 @@ class ContinuousFilter:
         """Second-order sections of the Tustin discretisation at sample time ``dt`` [s]."""
         if not (math.isfinite(dt) and dt > 0.0):
             raise SeacueError(f"dt must be a finite sample time > 0 s, got {dt}")
-        z, p, k = scipy.signal.bilinear_zpk(
-            np.array(self.zeros, dtype=complex),
-            np.array(self.poles, dtype=complex),
-            self.gain,
-            fs=1.0 / dt,
-        )
-        return scipy.signal.zpk2sos(z, p, k, pairing="nearest")
+        return zpk_to_sos(*tustin_zpk(self.zeros, self.poles, self.gain, dt))
+
+
+def tustin_zpk(
+    zeros: Sequence[complex], poles: Sequence[complex], gain: float, dt: float
+) -> tuple[NDArray[np.complex128], NDArray[np.complex128], float]:
+    """Tustin (bilinear) discretisation of ``k prod(s - z_i) / prod(s - p_i)``, no prewarping.
+
+    Each root maps by ``z = (2/dt + s) / (2/dt - s)``, the ``len(poles) - len(zeros)`` zeros
+    at infinity map to ``z = -1`` and the gain becomes ``k prod(2/dt - z_i) / prod(2/dt - p_i)``,
+    so that ``H_d(z) = H_c(s)`` with ``s = (2/dt)(z - 1)/(z + 1)``.
+
+    Parameters
+    ----------
+    zeros, poles : sequence of complex
+        Continuous roots [rad/s] (proper: no more zeros than poles).
+    gain : float
+        Continuous leading coefficient.
+    dt : float
+        Sample time [s].
+
+    Returns
+    -------
+    (ndarray, ndarray, float)
+        Discrete zeros and poles (as many of each as continuous poles) and the gain.
+    """
+    c = 2.0 / dt
+    z = np.asarray(zeros, dtype=np.complex128).reshape(-1)
+    p = np.asarray(poles, dtype=np.complex128).reshape(-1)
+    if z.size > p.size:
+        raise SeacueError("a filter must be proper (no more zeros than poles)")
+    zd = np.concatenate([(c + z) / (c - z), -np.ones(p.size - z.size, dtype=np.complex128)])
+    pd = (c + p) / (c - p)
+    k = float(gain) * float(np.real(np.prod(c - z) / np.prod(c - p)))
+    return zd, pd, k
+
+
+def _conjugate_split(r: NDArray[np.complex128]) -> list[complex]:
+    """The roots with each conjugate pair as one root of positive imaginary part (the average
+    of the two, so the pair is exact), then the real roots with imaginary part 0.
+
+    A root is real when ``|imag| <= 100 eps |root|``."""
+    tol = 100.0 * float(np.finfo(np.float64).eps)
+    real = [complex(v.real) for v in r if abs(v.imag) <= tol * abs(v)]
+    upper = sorted((v for v in r if v.imag > tol * abs(v)), key=lambda v: (v.real, v.imag))
+    lower = sorted(
+        (v.conjugate() for v in r if v.imag < -tol * abs(v)), key=lambda v: (v.real, v.imag)
+    )
+    if len(upper) != len(lower) or any(
+        abs(a - b) > tol * abs(b) for a, b in zip(upper, lower, strict=True)
+    ):
+        raise SeacueError(f"complex roots must come in conjugate pairs, got {r}")
+    return [complex((a + b) / 2) for a, b in zip(upper, lower, strict=True)] + sorted(
+        real, key=lambda v: v.real
+    )
+
+
+def _section(zeros: Sequence[complex], poles: Sequence[complex]) -> FloatArray:
+    """``[b0, b1, b2, 1, a1, a2]`` of one section with up to two zeros and two poles."""
+    out = np.zeros(6)
+    b = np.real(np.poly(np.asarray(zeros, dtype=np.complex128)))
+    a = np.real(np.poly(np.asarray(poles, dtype=np.complex128)))
+    out[3 - b.size : 3] = b
+    out[6 - a.size : 6] = a
+    return out
+
+
+def zpk_to_sos(zeros: ArrayLike, poles: ArrayLike, gain: float) -> FloatArray:
+    """Second-order sections ``(n, 6)`` of a discrete filter, rows ``[b0, b1, b2, 1, a1, a2]``.
+
+    The pairing of :func:`scipy.signal.zpk2sos` with ``pairing="nearest"``: an odd count gets
+    a pole and a zero at 0; from the last section to the first, the remaining pole closest to
+    the unit circle takes its conjugate (a real one: the next real pole closest to the
+    circle) and the zero nearest to it with its conjugate (a real one: the next nearest real
+    zero); the gain goes into the first section. The sections nearest to instability so run
+    last (Oppenheim & Schafer, sec. 6.9, on section ordering and round-off).
+
+    Parameters
+    ----------
+    zeros, poles : array_like of complex
+        Discrete roots; complex ones in conjugate pairs.
+    gain : float
+        Discrete gain.
+    """
+    z = np.asarray(zeros, dtype=np.complex128).reshape(-1)
+    p = np.asarray(poles, dtype=np.complex128).reshape(-1)
+    if z.size == 0 and p.size == 0:
+        return np.array([[float(gain), 0.0, 0.0, 1.0, 0.0, 0.0]])
+    n = max(z.size, p.size)
+    n += n % 2
+    zs = _conjugate_split(np.concatenate([z, np.zeros(n - z.size, dtype=np.complex128)]))
+    ps = _conjugate_split(np.concatenate([p, np.zeros(n - p.size, dtype=np.complex128)]))
+
+    def worst(cands: list[complex]) -> int:
+        return int(np.argmin([abs(1.0 - abs(v)) for v in cands]))
+
+    def nearest(to: complex, real_only: bool) -> int:
+        for i in np.argsort([abs(v - to) for v in zs]):
+            if not real_only or zs[int(i)].imag == 0.0:
+                return int(i)
+        raise SeacueError("no real zero left to pair")  # not reached: real roots are even
+
+    sos = np.zeros((n // 2, 6))
+    for si in range(n // 2 - 1, -1, -1):
+        p1 = ps.pop(worst(ps))
+        if p1.imag == 0.0:
+            reals = [i for i, v in enumerate(ps) if v.imag == 0.0]
+            p2 = ps.pop(reals[worst([ps[i] for i in reals])])
+        else:
+            p2 = p1.conjugate()
+        if not zs:
+            sos[si] = _section([], [p1, p2])
+            continue
+        z1 = zs.pop(nearest(p1, False))
+        if z1.imag != 0.0:
+            sos[si] = _section([z1, z1.conjugate()], [p1, p2])
+        elif zs:
+            sos[si] = _section([z1, zs.pop(nearest(p1, True))], [p1, p2])
+        else:
+            sos[si] = _section([z1], [p1, p2])
+    sos[0, :3] *= gain
+    return sos
 
 
 def _quadratic_roots(wn: float, zeta: float) -> tuple[complex, complex]:
@@ -240,11 +369,14 @@ class FilterBank:
         uu = np.asarray(u, dtype=np.float64)
         if uu.ndim != 2 or uu.shape[1] != self.channels:
             raise SeacueError(f"u must have shape (n, {self.channels}), got {uu.shape}")
+        import scipy.signal  # offline path (scipy.signal takes about a second to import)
+
         out = np.empty_like(uu)
         for j, s in enumerate(self.sos):
             out[:, j] = scipy.signal.sosfilt(s, uu[:, j])
         return out
 
     def transfer_functions(self) -> list[control.TransferFunction]:
-        """The continuous transfer functions of the channels (python-control objects)."""
+        """The continuous transfer functions of the channels (python-control objects; imports
+        python-control)."""
         return [f.tf() for f in self.filters]

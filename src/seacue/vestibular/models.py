@@ -35,8 +35,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
@@ -44,6 +44,9 @@ from numpy.typing import ArrayLike, NDArray
 from seacue.arrays import FloatArray
 from seacue.errors import MotionDataError, SeacueError
 from seacue.filters import ContinuousFilter, FilterBank
+
+if TYPE_CHECKING:
+    import control  # only for the return annotation; ContinuousFilter.tf imports it
 
 __all__ = [
     "CANAL_REID_NAHON_1985",
