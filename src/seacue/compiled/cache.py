@@ -8,6 +8,17 @@ generated code, the compiler command and the CPU, so each set of functions is co
 machine.
 Without a working compiler it returns None (the caller falls back, and says so).
 
+:func:`load_or_compile` is the same cache for a caller that can name its functions' structure
+without building them: the library is named by that key, so a cached one loads in
+milliseconds, without building the CasADi graph (seconds for the ship model) or generating
+its code. The key must change whenever the generated code would: the caller puts the model
+structure and a hash of the source files that write the graph in it
+(:func:`source_digest`), and the CasADi version is added here.
+
+A compilation is announced once, at INFO, with its expected duration: the one this machine
+took last time for the same ``what`` (kept in ``compile_times.json`` in the cache), else the
+caller's estimate.
+
 Used by the ship model (:mod:`seacue.ship.codegen`) and by the compiled forward kinematics
 (:mod:`seacue.platform.forward`).
 """
@@ -15,6 +26,7 @@ Used by the ship model (:mod:`seacue.ship.codegen`) and by the compiled forward 
 from __future__ import annotations
 
 import hashlib
+import json
 import logging
 import os
 import shlex
@@ -22,11 +34,20 @@ import shutil
 import subprocess
 import tempfile
 import threading
-from collections.abc import Callable, Sequence
+import time
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["CFLAGS", "cache_dir", "compile_casadi", "compiler", "lazy_compiled"]
+__all__ = [
+    "CFLAGS",
+    "cache_dir",
+    "compile_casadi",
+    "compiler",
+    "lazy_compiled",
+    "load_or_compile",
+    "source_digest",
+]
 
 log = logging.getLogger(__name__)
 
@@ -84,7 +105,8 @@ def compile_casadi(
     what : str
         What is compiled, for the log messages (e.g. "the ship model").
     slow_hint : str
-        Added to the message logged before a compilation that is not cached yet.
+        Added to the message logged before a compilation that is not cached yet (the
+        expected duration where this machine has not compiled ``what`` before).
     openmp : bool
         Compile with ``-fopenmp`` (for functions with ``map(..., "openmp")``; the number of
         threads is OpenMP's, ``OMP_NUM_THREADS``). A compiler without OpenMP compiles the
@@ -103,51 +125,178 @@ def compile_casadi(
         log.warning("no C compiler found ($CC or cc) for %s", what)
         return None
     with tempfile.TemporaryDirectory() as tmp:
-        gen = ca.CodeGenerator("seacue_model.c", {"with_header": False})
-        for f in funcs:
-            gen.add(f)
-        gen.generate(tmp + os.sep)
-        src = Path(tmp, "seacue_model.c")
+        src = _generate(funcs, tmp)
+        first = _first_flags(openmp)
         code = src.read_bytes()
-        # -z nodelete: the library (and so libgomp) is never unloaded: libgomp's idle worker
-        # threads outlive a dlclose and would crash in unmapped code.
-        first = (*CFLAGS, "-fopenmp", "-Wl,-z,nodelete") if openmp else CFLAGS
         key = hashlib.sha256(code + " ".join([*cc, *first, _cpu_id()]).encode()).hexdigest()[:24]
         lib = cache_dir() / f"seacue_{key}.so"
         if not lib.exists():
-            log.warning(
-                "compiling %s to C (once, then cached in %s%s)",
-                what,
-                lib.parent,
-                f"; {slow_hint}" if slow_hint else "",
-            )
-            lib.parent.mkdir(parents=True, exist_ok=True)
-            out = Path(tmp, "lib.so")
-            # A compiler without OpenMP compiles serially; one without -march=native (some
-            # cross or older ones) gets the portable flags.
-            portable = tuple(f for f in CFLAGS if not f.startswith("-march"))
-            for flags in dict.fromkeys((first, CFLAGS, portable)):
-                cmd = [*cc, *flags, str(src), "-o", str(out), "-lm"]
-                try:
-                    subprocess.run(cmd, check=True, capture_output=True, timeout=600)
-                    break
-                except (OSError, subprocess.SubprocessError) as exc:
-                    detail = getattr(exc, "stderr", b"") or b""
-                    log.warning(
-                        "compiling %s with %s failed (%s %s)",
-                        what,
-                        " ".join(flags),
-                        exc,
-                        detail.decode(errors="replace")[:500],
-                    )
-            else:
+            t0 = _announce(what, slow_hint, lib)
+            if not _build(cc, first, src, lib, tmp, what):
                 return None
-            fd, part = tempfile.mkstemp(dir=lib.parent, suffix=".so.part")
-            os.close(fd)
-            shutil.copyfile(out, part)
-            os.replace(part, lib)
-            log.info("compiled %s", lib)
+            _done(what, t0, lib)
     return [ca.external(f.name(), str(lib)) for f in funcs], str(lib)
+
+
+def load_or_compile(
+    key: str,
+    names: Sequence[str],
+    build: Callable[[], Sequence[Any]],
+    what: str,
+    slow_hint: str = "",
+    openmp: bool = False,
+) -> tuple[list[Any], str] | None:
+    """The library of the functions ``names``, named by ``key``; built and compiled only if absent.
+
+    Parameters
+    ----------
+    key : str
+        What determines the generated code: the model structure and the digest of the
+        source that writes it (see the module notes). The CasADi version, the compiler
+        command and flags and the CPU are added here.
+    names : sequence of str
+        The functions' names (the library's symbols), in the order returned.
+    build : callable
+        Returns the CasADi Functions (with these names, in this order); called only when the
+        library is not cached.
+    what, slow_hint, openmp
+        As for :func:`compile_casadi`.
+
+    Returns
+    -------
+    (list of casadi.Function, str) or None
+        As for :func:`compile_casadi`.
+    """
+    import casadi as ca
+
+    cc = compiler()
+    if cc is None:
+        log.warning("no C compiler found ($CC or cc) for %s", what)
+        return None
+    first = _first_flags(openmp)
+    ident = "|".join([key, str(ca.CasadiMeta.version()), *cc, *first, _cpu_id()])
+    lib = cache_dir() / f"seacue_k{hashlib.sha256(ident.encode()).hexdigest()[:24]}.so"
+    if lib.exists():
+        try:
+            return [ca.external(n, str(lib)) for n in names], str(lib)
+        except RuntimeError as exc:  # a damaged or foreign file: compile it again
+            log.warning("cached library %s unusable (%s); compiling again", lib, exc)
+    t0 = _announce(what, slow_hint, lib)
+    funcs = build()
+    if [f.name() for f in funcs] != list(names):
+        raise ValueError(f"built functions {[f.name() for f in funcs]}, expected {list(names)}")
+    with tempfile.TemporaryDirectory() as tmp:
+        src = _generate(funcs, tmp)
+        if not _build(cc, first, src, lib, tmp, what):
+            return None
+    _done(what, t0, lib)
+    return [ca.external(n, str(lib)) for n in names], str(lib)
+
+
+def source_digest(files: Iterable[str | os.PathLike[str]]) -> str:
+    """SHA-256 (hex, 24 digits) of the contents of ``files``, in the order given."""
+    h = hashlib.sha256()
+    for f in files:
+        data = Path(f).read_bytes()
+        h.update(f"{len(data)}:".encode())
+        h.update(data)
+    return h.hexdigest()[:24]
+
+
+def _first_flags(openmp: bool) -> tuple[str, ...]:
+    # -z nodelete: the library (and so libgomp) is never unloaded: libgomp's idle worker
+    # threads outlive a dlclose and would crash in unmapped code.
+    return (*CFLAGS, "-fopenmp", "-Wl,-z,nodelete") if openmp else CFLAGS
+
+
+def _generate(funcs: Sequence[Any], tmp: str) -> Path:
+    """C source of ``funcs`` in ``tmp``."""
+    import casadi as ca
+
+    gen = ca.CodeGenerator("seacue_model.c", {"with_header": False})
+    for f in funcs:
+        gen.add(f)
+    gen.generate(tmp + os.sep)
+    return Path(tmp, "seacue_model.c")
+
+
+_TIMES = "compile_times.json"
+
+
+def _expected(what: str, slow_hint: str) -> str:
+    """The expected duration of compiling ``what``: this machine's last, else the hint."""
+    try:
+        last = float(json.loads((cache_dir() / _TIMES).read_text())[what])
+        return f"expected about {last:.0f} s (the last compilation here)"
+    except (OSError, ValueError, KeyError, TypeError):
+        return slow_hint or "expected a few seconds"
+
+
+def _remember(what: str, seconds: float) -> None:
+    path = cache_dir() / _TIMES
+    try:
+        times = json.loads(path.read_text())
+        if not isinstance(times, dict):
+            times = {}
+    except (OSError, ValueError):
+        times = {}
+    times[what] = round(seconds, 1)
+    try:
+        fd, part = tempfile.mkstemp(dir=path.parent, suffix=".json.part")
+        with os.fdopen(fd, "w") as fh:
+            json.dump(times, fh, indent=1, sort_keys=True)
+        os.replace(part, path)
+    except OSError as exc:
+        log.debug("compile times not saved: %s", exc)
+
+
+def _announce(what: str, slow_hint: str, lib: Path) -> float:
+    """Say, once, that ``what`` is compiled now and how long it should take; the start time."""
+    log.info(
+        "compiling %s to C, once per machine and model structure; %s; cached in %s",
+        what,
+        _expected(what, slow_hint),
+        lib.parent,
+    )
+    return time.perf_counter()
+
+
+def _done(what: str, t0: float, lib: Path) -> None:
+    seconds = time.perf_counter() - t0
+    _remember(what, seconds)
+    log.info("compiled %s in %.1f s: %s", what, seconds, lib)
+
+
+def _build(
+    cc: list[str], first: tuple[str, ...], src: Path, lib: Path, tmp: str, what: str
+) -> bool:
+    """Compile ``src`` into ``lib`` (atomically); False, logged, if every flag set failed."""
+    lib.parent.mkdir(parents=True, exist_ok=True)
+    out = Path(tmp, "lib.so")
+    # A compiler without OpenMP compiles serially; one without -march=native (some cross or
+    # older ones) gets the portable flags.
+    portable = tuple(f for f in CFLAGS if not f.startswith("-march"))
+    for flags in dict.fromkeys((first, CFLAGS, portable)):
+        cmd = [*cc, *flags, str(src), "-o", str(out), "-lm"]
+        try:
+            subprocess.run(cmd, check=True, capture_output=True, timeout=600)
+            break
+        except (OSError, subprocess.SubprocessError) as exc:
+            detail = getattr(exc, "stderr", b"") or b""
+            log.warning(
+                "compiling %s with %s failed (%s %s)",
+                what,
+                " ".join(flags),
+                exc,
+                detail.decode(errors="replace")[:500],
+            )
+    else:
+        return False
+    fd, part = tempfile.mkstemp(dir=lib.parent, suffix=".so.part")
+    os.close(fd)
+    shutil.copyfile(out, part)
+    os.replace(part, lib)
+    return True
 
 
 _lazy_lock = threading.Lock()

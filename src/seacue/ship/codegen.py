@@ -3,12 +3,13 @@
 :func:`build_functions` writes the step of :class:`seacue.ship.dynamics.ShipModel` once as a
 CasADi SX graph (with common subexpressions eliminated) and derives from it
 
-- ``step(x, u, p) -> x_next``: one RK4 step (the symbolic Function, with Jacobians for MPC),
-- ``chunk(x0, p, U) -> (X, P)``: the step accumulated over ``chunk`` steps with
-  ``mapaccum`` (``U`` is ``(nu, chunk)``; the parameters are a pass-through accumulator so
-  that they are not repeated per step; ``P`` need not be read),
-- ``batch(X0, P, U) -> (X, P)``: the step mapped over ``n_ships`` ships (each with its own
-  controls and parameters), accumulated over ``chunk`` steps; compiled, the ships of a step
+- ``step(x, u, p, dt) -> x_next``: one RK4 step of length ``dt`` [s] (the symbolic Function,
+  with Jacobians for MPC),
+- ``chunk(x0, q, U) -> (X, Q)``: the step accumulated over ``chunk`` steps with
+  ``mapaccum`` (``U`` is ``(nu, chunk)``; ``q = [p; dt]``, the parameters and the step, is a
+  pass-through accumulator so that it is not repeated per step; ``Q`` need not be read),
+- ``batch(X0, Q, U) -> (X, Q)``: the step mapped over ``n_ships`` ships (each with its own
+  controls and ``q``), accumulated over ``chunk`` steps; compiled, the ships of a step
   are shared among OpenMP threads (``map(n, "openmp")``, ``OMP_NUM_THREADS`` threads: on two
   cores an hour of 100 ships took 0.83-1.04 s against 1.63-1.67 s serially in one
   comparison here, with the same result bit for bit),
@@ -18,14 +19,21 @@ CasADi SX graph (with common subexpressions eliminated) and derives from it
   its time derivative (:mod:`seacue.ship.bridge`); ``motion_map`` is the same over
   ``chunk`` samples.
 
+The step ``dt`` is an input, not a constant of the code: one library serves every rate (a
+service at 73 Hz loads the library a 100 Hz run compiled). The ship's coefficients are still
+constants of the code (they shape the MMG and seakeeping formulas, which take plain floats),
+so each ship and model structure (:attr:`ModelConfig.key`, chunk, batch size) compiles once.
+
 Numerical arrays are passed with CasADi's buffer interface (``Function.buffer``), which
 reads and writes numpy memory in place: a ``(nu, n)`` CasADi matrix is a C-ordered numpy
 array of shape ``(n, nu)``, so time stays on axis 0.
 
 :func:`compile_functions` generates C for these with CasADi, compiles and caches it
-(:func:`seacue.compiled.cache.compile_casadi`: the system C compiler, a per-user cache keyed by the
-code's hash, so each model is compiled once per machine). Without a working compiler the
-symbolic Functions run in CasADi's virtual machine and a warning is logged.
+(:func:`seacue.compiled.cache.load_or_compile`: the system C compiler, a per-user cache named
+by the model's structure, the ship and a digest of the source files that write the graph, so
+a cached model loads without building the graph, and each is compiled once per machine).
+Without a working compiler the symbolic Functions run in CasADi's virtual machine and a
+warning is logged.
 
 References
 ----------
@@ -40,17 +48,33 @@ import contextlib
 import io
 import logging
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
-from seacue.compiled.cache import cache_dir, compile_casadi
+from seacue.compiled.cache import cache_dir, load_or_compile, source_digest
 from seacue.compiled.ops import CASADI_OPS
 from seacue.ship.bridge import specific_force_at
 from seacue.ship.dynamics import ShipModel
 
-__all__ = ["ModelFunctions", "build_functions", "cache_dir", "compile_functions"]
+__all__ = ["ModelFunctions", "build_functions", "cache_dir", "compile_functions", "model_key"]
 
 log = logging.getLogger(__name__)
+
+_PKG = Path(__file__).resolve().parents[1]
+#: The source files whose code writes the graph (the ship package and the core modules it
+#: imports); their digest is part of the cache key, so an edit recompiles. A test checks the
+#: list covers every module that importing this one loads.
+GRAPH_SOURCES = (
+    *sorted((_PKG / "ship").rglob("*.py")),
+    *sorted((_PKG / "compiled").glob("*.py")),
+    *(_PKG / f for f in ("__init__.py", "arrays.py", "config.py", "errors.py", "frames.py")),
+    _PKG / "motion.py",
+)
+
+#: Measured here (two shared cores): the 6-DOF model with the 64-component sea took 22 s to
+#: build and compile, the 3-DOF model 4 s.
+COMPILE_HINT = "expected 5-30 s (about 22 s for the 6-DOF model with a 64-component sea)"
 
 
 @dataclass
@@ -79,7 +103,7 @@ class ModelFunctions:
     chunk_size: int
     n_ships: int
     compiled: bool
-    symbolic_step: Any
+    symbolic_step: Any = field(repr=False)
     library: str | None = None
 
 
@@ -96,11 +120,28 @@ def _map(f: Any, n: int, parallel: str) -> Any:
     return mapped
 
 
+FUNCTION_NAMES = ("seacue_step", "seacue_chunk", "seacue_motion", "seacue_motion_map")
+
+
+def model_key(model: ShipModel, chunk: int, n_ships: int) -> str:
+    """What fixes the generated code of ``model``: structure, ship, sizes, graph source."""
+    return "|".join(
+        [
+            "ship",
+            model.config.key,
+            f"chunk{chunk}",
+            f"ships{n_ships}",
+            repr(model.ship),
+            source_digest(GRAPH_SOURCES),
+        ]
+    )
+
+
 def build_functions(
-    model: ShipModel, dt: float, chunk: int = 600, n_ships: int = 0, parallel: str = "serial"
+    model: ShipModel, chunk: int = 600, n_ships: int = 0, parallel: str = "serial"
 ) -> ModelFunctions:
-    """The symbolic (SX) Functions of ``model`` at step ``dt`` [s] (see module notes);
-    ``parallel`` is the batch's map over ships (``"serial"`` or ``"openmp"``)."""
+    """The symbolic (SX) Functions of ``model`` (see module notes); ``parallel`` is the
+    batch's map over ships (``"serial"`` or ``"openmp"``)."""
     import casadi as ca
 
     ops = CASADI_OPS
@@ -108,11 +149,14 @@ def build_functions(
     x = ca.SX.sym("x", nx)
     u = ca.SX.sym("u", nu)
     p = ca.SX.sym("p", npar)
+    dt: Any = ca.SX.sym("dt")  # the step is a symbol: ShipModel.step is written over ops
     nxt = ca.cse(ca.vertcat(*model.step(x, u, p, dt, ops)))
-    step = ca.Function("seacue_step", [x, u, p], [nxt], ["x", "u", "p"], ["x_next"])
-    # The parameters ride along as a second accumulator, so that they are not repeated
-    # per step in the chunked functions (their stacked copy is an output nobody reads).
-    aug = ca.Function("seacue_step_aug", [x, p, u], [nxt, p])
+    step = ca.Function("seacue_step", [x, u, p, dt], [nxt], ["x", "u", "p", "dt"], ["x_next"])
+    # The parameters and the step ride along as a second accumulator, so that they are not
+    # repeated per step in the chunked functions (their stacked copy is an output nobody
+    # reads).
+    q = ca.vertcat(p, dt)  # SX: a stack of symbols is a valid Function input
+    aug = ca.Function("seacue_step_aug", [x, q, u], [nxt, q])
     acc = aug.mapaccum("seacue_chunk", chunk, [0, 1], [0, 1])
     lever = ca.SX.sym("lever", 3)
     outs = specific_force_at(model, x, u, p, lever)
@@ -141,19 +185,30 @@ def build_functions(
     )
 
 
-def compile_functions(
-    model: ShipModel, dt: float, chunk: int = 600, n_ships: int = 0
-) -> ModelFunctions:
-    """Compiled (or, without a C compiler, symbolic) Functions of ``model`` (module notes)."""
+def compile_functions(model: ShipModel, chunk: int = 600, n_ships: int = 0) -> ModelFunctions:
+    """Compiled (or, without a C compiler, symbolic) Functions of ``model`` (module notes).
+
+    A cached library is loaded without building the graph; the symbolic step (for
+    Jacobians) is then built on first use of :attr:`ModelFunctions.symbolic_step`.
+    """
     omp = n_ships > 1
-    sym = build_functions(model, dt, chunk, n_ships, "openmp" if omp else "serial")
-    funcs = [sym.step, sym.chunk, sym.motion, sym.motion_map]
-    if sym.batch is not None:
-        funcs.append(sym.batch)
-    built = compile_casadi(funcs, "the ship model", "once per model and step; 10-30 s", openmp=omp)
+    names = [*FUNCTION_NAMES, "seacue_batch"] if n_ships > 0 else list(FUNCTION_NAMES)
+    built_sym: list[ModelFunctions] = []
+
+    def build() -> list[Any]:
+        sym = build_functions(model, chunk, n_ships, "openmp" if omp else "serial")
+        built_sym.append(sym)
+        funcs = [sym.step, sym.chunk, sym.motion, sym.motion_map]
+        return funcs if sym.batch is None else [*funcs, sym.batch]
+
+    built = load_or_compile(
+        model_key(model, chunk, n_ships), names, build, "the ship model", COMPILE_HINT, openmp=omp
+    )
     if built is None:
         log.warning("the ship model runs in CasADi's virtual machine (slower)")
-        return build_functions(model, dt, chunk, n_ships) if omp else sym
+        if built_sym and not omp:
+            return built_sym[0]
+        return build_functions(model, chunk, n_ships)
     ext, lib = built
     return ModelFunctions(
         step=ext[0],
@@ -164,6 +219,27 @@ def compile_functions(
         chunk_size=chunk,
         n_ships=n_ships,
         compiled=True,
-        symbolic_step=sym.step,
+        symbolic_step=_LazyStep(model, chunk, built_sym[0].step if built_sym else None),
         library=lib,
     )
+
+
+class _LazyStep:
+    """The symbolic step, built (about a second for the 6-DOF model) when first used: a
+    cached library is loaded without it."""
+
+    def __init__(self, model: ShipModel, chunk: int, step: Any = None) -> None:
+        self._model = model
+        self._chunk = chunk
+        self._step = step
+
+    def _get(self) -> Any:
+        if self._step is None:
+            self._step = build_functions(self._model, self._chunk).step
+        return self._step
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._get(), name)
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        return self._get()(*args, **kwargs)

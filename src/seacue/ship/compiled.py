@@ -38,19 +38,22 @@ class _Call:
         self.ins = ins
         self.outs = outs
         for i, a in enumerate(ins):
-            self.buf.set_arg(i, memoryview(a))
+            self.buf.set_arg(i, a.data)
         for i, a in enumerate(outs):
-            self.buf.set_res(i, memoryview(a))
+            self.buf.set_res(i, a.data)
 
     def rebind(self, i: int, a: FloatArray) -> None:
-        self.buf.set_arg(i, memoryview(a))
+        self.buf.set_arg(i, a.data)
 
     def rebind_res(self, i: int, a: FloatArray) -> None:
-        self.buf.set_res(i, memoryview(a))
+        self.buf.set_res(i, a.data)
 
 
 class CompiledShip:
-    """The compiled model of one ship configuration at a fixed step.
+    """The compiled model of one ship configuration, run at a fixed step.
+
+    The step is an input of the compiled code (:mod:`seacue.ship.codegen`), so another
+    ``dt`` uses the same cached library.
 
     Parameters
     ----------
@@ -97,30 +100,35 @@ class CompiledShip:
         self.dt = float(dt)
         self.model = ShipModel(ship, config)
         make = compile_functions if compiled else build_functions
-        self.functions: ModelFunctions = make(self.model, dt, chunk, n_ships)
+        self.functions: ModelFunctions = make(self.model, chunk, n_ships)
         nx, nu, npar = self.model.nx, self.model.nu, config.n_params
         self.nx, self.nu, self.np = nx, nu, npar
         self.chunk = chunk
         self.n_ships = n_ships
         self._x = np.zeros(nx)
         self._u = np.zeros(nu)
-        self._p = np.zeros(npar)
+        # q = [p; dt], the chunk's pass-through input; p and dt are views of it.
+        self._q = np.zeros(npar + 1)
+        self._q[npar] = self.dt
+        self._p = self._q[:npar]
+        self._dt = self._q[npar:]
         self._xn = np.zeros(nx)
         self._lever = np.zeros(3)
         self._y = np.zeros(12)
         f = self.functions
-        self._step = _Call(f.step, [self._x, self._u, self._p], [self._xn])
+        self._step = _Call(f.step, [self._x, self._u, self._p, self._dt], [self._xn])
         self._motion = _Call(f.motion, [self._x, self._u, self._p, self._lever], [self._y])
         self._cu = np.zeros((chunk, nu))
         self._cx = np.zeros((chunk, nx))
-        self._chunk = _Call(f.chunk, [self._x, self._p, self._cu], [self._cx])
+        self._chunk = _Call(f.chunk, [self._x, self._q, self._cu], [self._cx])
         self._mx = np.zeros((chunk, nx))
         self._mu = np.zeros((chunk, nu))
         self._my = np.zeros((chunk, 12))
         self._mmap = _Call(f.motion_map, [self._mx, self._mu, self._p, self._lever], [self._my])
         if n_ships > 0:
             self._bx0 = np.zeros((n_ships, nx))
-            self._bp = np.zeros((n_ships, npar))
+            self._bp = np.zeros((n_ships, npar + 1))  # rows [p; dt]
+            self._bp[:, npar] = self.dt
             self._bu = np.zeros((chunk, n_ships, nu))
             self._bx = np.zeros((chunk, n_ships, nx))
             self._batch = _Call(f.batch, [self._bx0, self._bp, self._bu], [self._bx])
@@ -233,7 +241,7 @@ class CompiledShip:
         per = self.chunk // every
         out = np.empty((n // every + 1, nn, self.nx))
         out[0] = x0
-        self._bp[:] = params
+        self._bp[:, : self.np] = params
         self._bx0[:] = x0
         for j, k in enumerate(range(0, n, self.chunk)):
             self._batch.rebind(2, uu[k : k + self.chunk])

@@ -406,7 +406,9 @@ class ShipSimulation:
             current_n=scenario.current_speed * math.cos(cur),
             current_e=scenario.current_speed * math.sin(cur),
             drift=drift,
-            waves=None if mode != "components" else waves_as_arrays(waves, ship.draught),
+            waves=waves_as_arrays(waves, ship.draught)
+            if mode == "components" and waves is not None
+            else None,
         )
         self.sea = sea
         self.hull = HullPoints(ship.length, ship.beam, *hull_points) if sea is not None else None
@@ -458,7 +460,9 @@ class ShipSimulation:
             x[i["theta_dot"]],
         )
         pm = psi + h * psi_dot
-        u[5:8] = self.hull.static_response(self.sea, x[i["t"]] + h, xm, ym, pm)
+        hull, sea = self.hull, self.sea
+        assert hull is not None and sea is not None  # set together in __init__
+        u[5:8] = hull.static_response(sea, x[i["t"]] + h, xm, ym, pm)
 
     def step(self, rudder_deg: float | None = None) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Advance one step; the specific force, angular velocity and attitude at the bridge.
@@ -490,7 +494,9 @@ class ShipSimulation:
     def _static_now(self, u: FloatArray) -> None:
         i = self.model.idx
         x = self.state
-        u[5:8] = self.hull.static_response(self.sea, x[i["t"]], x[i["x"]], x[i["y"]], x[i["psi"]])
+        hull, sea = self.hull, self.sea
+        assert hull is not None and sea is not None  # set together in __init__
+        u[5:8] = hull.static_response(sea, x[i["t"]], x[i["x"]], x[i["y"]], x[i["psi"]])
 
     def run(self, duration: float) -> ShipRun:
         """From the current state, ``duration`` [s] more; the whole series (n + 1 samples)."""
@@ -498,7 +504,7 @@ class ShipSimulation:
         if n < 1:
             raise SeacueError(f"duration must be at least one step ({self.dt} s), got {duration}")
         t0 = self.t
-        tt = t0 + self.dt * np.arange(n + 1)
+        tt = np.asarray(t0 + self.dt * np.arange(n + 1), dtype=np.float64)
         controls = np.zeros((n + 1, self.model.nu))
         controls[:, 0] = np.radians(self._rudder.series(tt))
         controls[:, 1] = self._prop.series(tt)
