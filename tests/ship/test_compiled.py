@@ -1,11 +1,14 @@
-"""The compiled C path against the plain-Python RHS + RK4 reference, the VM path, the batch
-and the real-time step."""
+"""The compiled C path against the plain-Python RHS + RK4 reference, the VM path, the batch,
+the real-time step, and one cached library for every step length."""
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
+from seacue.ship import codegen
 from seacue.ship.compiled import CompiledShip, reference_run
 from seacue.ship.dynamics import ModelConfig
 from seacue.ship.loads import DriftSeries
@@ -119,3 +122,44 @@ def test_batch_every():
     np.testing.assert_allclose(thin, full[::10], rtol=0, atol=0)
     with pytest.raises(ValueError, match="every must divide the chunk size 30, got 7"):
         cs.run_batch(x0, ctl, pars, every=7)
+
+
+def test_one_library_for_every_step(monkeypatch):
+    # The step is an input of the compiled code: the library of one rate serves another
+    # (73 Hz here after 10 Hz), and a cached library is loaded without building the graph.
+    ship = KVLCC2_MODEL
+    cfg = ModelConfig(dof=4, wind=True)
+    first = CompiledShip(ship, cfg, 0.1, chunk=20)
+
+    def no_graph(*args, **kwargs):
+        raise AssertionError("the graph was built although the library is cached")
+
+    monkeypatch.setattr(codegen, "build_functions", no_graph)
+    other = CompiledShip(ship, cfg, 1.0 / 73.0, chunk=20)
+    monkeypatch.undo()
+    assert other.functions.library == first.functions.library
+    p = other.model.params(wind_speed=8.0, wind_from=0.3)
+    u = _controls(50, 25.0, ship.rps)  # two chunks and ten single steps
+    x0 = other.model.initial_state()
+    for cs in (first, other):
+        xr = reference_run(ship, cfg, cs.dt, x0, u, p)
+        # As above: the same equations to compiler rounding (1e-9 relative).
+        np.testing.assert_allclose(cs.run(x0, u, p), xr, rtol=1e-9, atol=1e-12)
+    # The clock state advances by each one's own step.
+    i = other.model.idx["t"]
+    assert other.run(x0, u, p)[-1, i] == pytest.approx(50 / 73.0, rel=1e-12)
+    # The symbolic step (for Jacobians) is built on first use, with dt as an input.
+    assert other.functions.symbolic_step.n_in() == 4
+
+
+def test_graph_sources_cover_the_modules_the_graph_is_written_in():
+    # The cache key hashes GRAPH_SOURCES: every seacue module that importing the code
+    # generator loads must be among them, or an edit to it would load a stale library.
+    code = (
+        "import sys, seacue.ship.codegen as c; "
+        "src = {str(p) for p in c.GRAPH_SOURCES}; "
+        "mods = [m.__file__ for n, m in sys.modules.items() if n.startswith('seacue')]; "
+        "print('\\n'.join(sorted(f for f in mods if f not in src)))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""

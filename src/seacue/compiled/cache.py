@@ -15,9 +15,9 @@ its code. The key must change whenever the generated code would: the caller puts
 structure and a hash of the source files that write the graph in it
 (:func:`source_digest`), and the CasADi version is added here.
 
-A compilation is announced once, at INFO, with its expected duration: the one this machine
-took last time for the same ``what`` (kept in ``compile_times.json`` in the cache), else the
-caller's estimate.
+A compilation is announced once, at INFO, with its expected duration: the size of the
+generated C times this machine's last compile time per megabyte (kept in
+``compile_times.json`` in the cache), else the caller's estimate.
 
 Used by the ship model (:mod:`seacue.ship.codegen`) and by the compiled forward kinematics
 (:mod:`seacue.platform.forward`).
@@ -130,11 +130,8 @@ def compile_casadi(
         code = src.read_bytes()
         key = hashlib.sha256(code + " ".join([*cc, *first, _cpu_id()]).encode()).hexdigest()[:24]
         lib = cache_dir() / f"seacue_{key}.so"
-        if not lib.exists():
-            t0 = _announce(what, slow_hint, lib)
-            if not _build(cc, first, src, lib, tmp, what):
-                return None
-            _done(what, t0, lib)
+        if not lib.exists() and not _build(cc, first, src, lib, tmp, what, slow_hint):
+            return None
     return [ca.external(f.name(), str(lib)) for f in funcs], str(lib)
 
 
@@ -181,15 +178,13 @@ def load_or_compile(
             return [ca.external(n, str(lib)) for n in names], str(lib)
         except RuntimeError as exc:  # a damaged or foreign file: compile it again
             log.warning("cached library %s unusable (%s); compiling again", lib, exc)
-    t0 = _announce(what, slow_hint, lib)
     funcs = build()
     if [f.name() for f in funcs] != list(names):
         raise ValueError(f"built functions {[f.name() for f in funcs]}, expected {list(names)}")
     with tempfile.TemporaryDirectory() as tmp:
         src = _generate(funcs, tmp)
-        if not _build(cc, first, src, lib, tmp, what):
+        if not _build(cc, first, src, lib, tmp, what, slow_hint):
             return None
-    _done(what, t0, lib)
     return [ca.external(n, str(lib)) for n in names], str(lib)
 
 
@@ -223,54 +218,53 @@ def _generate(funcs: Sequence[Any], tmp: str) -> Path:
 _TIMES = "compile_times.json"
 
 
-def _expected(what: str, slow_hint: str) -> str:
-    """The expected duration of compiling ``what``: this machine's last, else the hint."""
+def _seconds_per_mb() -> float | None:
+    """This machine's last compile time per megabyte of generated C [s/MB], if known."""
     try:
-        last = float(json.loads((cache_dir() / _TIMES).read_text())[what])
-        return f"expected about {last:.0f} s (the last compilation here)"
+        v = float(json.loads((cache_dir() / _TIMES).read_text())["seconds_per_mb"])
     except (OSError, ValueError, KeyError, TypeError):
-        return slow_hint or "expected a few seconds"
+        return None
+    return v if v > 0.0 else None
 
 
-def _remember(what: str, seconds: float) -> None:
+def _remember(seconds_per_mb: float) -> None:
     path = cache_dir() / _TIMES
-    try:
-        times = json.loads(path.read_text())
-        if not isinstance(times, dict):
-            times = {}
-    except (OSError, ValueError):
-        times = {}
-    times[what] = round(seconds, 1)
     try:
         fd, part = tempfile.mkstemp(dir=path.parent, suffix=".json.part")
         with os.fdopen(fd, "w") as fh:
-            json.dump(times, fh, indent=1, sort_keys=True)
+            json.dump({"seconds_per_mb": round(seconds_per_mb, 2)}, fh)
         os.replace(part, path)
     except OSError as exc:
-        log.debug("compile times not saved: %s", exc)
-
-
-def _announce(what: str, slow_hint: str, lib: Path) -> float:
-    """Say, once, that ``what`` is compiled now and how long it should take; the start time."""
-    log.info(
-        "compiling %s to C, once per machine and model structure; %s; cached in %s",
-        what,
-        _expected(what, slow_hint),
-        lib.parent,
-    )
-    return time.perf_counter()
-
-
-def _done(what: str, t0: float, lib: Path) -> None:
-    seconds = time.perf_counter() - t0
-    _remember(what, seconds)
-    log.info("compiled %s in %.1f s: %s", what, seconds, lib)
+        log.debug("compile time not saved: %s", exc)
 
 
 def _build(
-    cc: list[str], first: tuple[str, ...], src: Path, lib: Path, tmp: str, what: str
+    cc: list[str],
+    first: tuple[str, ...],
+    src: Path,
+    lib: Path,
+    tmp: str,
+    what: str,
+    slow_hint: str,
 ) -> bool:
-    """Compile ``src`` into ``lib`` (atomically); False, logged, if every flag set failed."""
+    """Compile ``src`` into ``lib`` (atomically); False, logged, if every flag set failed.
+
+    Says once, at INFO, that the compilation starts and how long it should take: the size of
+    the code times this machine's last compile time per megabyte, else ``slow_hint``."""
+    mb = src.stat().st_size / 1e6
+    rate = _seconds_per_mb()
+    if rate is not None:
+        expect = f"expected about {max(1.0, rate * mb):.0f} s (from this machine's last one)"
+    else:
+        expect = slow_hint or "expected a few seconds to a minute"
+    log.info(
+        "compiling %s to C (%.0f kB), once per machine and model structure; %s; cached in %s",
+        what,
+        1000.0 * mb,
+        expect,
+        lib.parent,
+    )
+    t0 = time.perf_counter()
     lib.parent.mkdir(parents=True, exist_ok=True)
     out = Path(tmp, "lib.so")
     # A compiler without OpenMP compiles serially; one without -march=native (some cross or
@@ -296,6 +290,10 @@ def _build(
     os.close(fd)
     shutil.copyfile(out, part)
     os.replace(part, lib)
+    seconds = time.perf_counter() - t0
+    if mb > 0.05:  # small libraries are dominated by the compiler's start-up
+        _remember(seconds / mb)
+    log.info("compiled %s in %.1f s: %s", what, seconds, lib)
     return True
 
 

@@ -72,9 +72,9 @@ GRAPH_SOURCES = (
     _PKG / "motion.py",
 )
 
-#: Measured here (two shared cores): the 6-DOF model with the 64-component sea took 22 s to
-#: build and compile, the 3-DOF model 4 s.
-COMPILE_HINT = "expected 5-30 s (about 22 s for the 6-DOF model with a 64-component sea)"
+#: Measured on two shared cores: the 6-DOF model with wind and the 64-component sea (0.7 MB
+#: of C) compiled in 22-59 s depending on the load, the 3-DOF model (0.1 MB) in 1.4 s.
+COMPILE_HINT = "expected 2-60 s (the 6-DOF model with a 64-component sea: 20-60 s)"
 
 
 @dataclass

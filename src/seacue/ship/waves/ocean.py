@@ -70,7 +70,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.fft
 from numpy.typing import ArrayLike, NDArray
 
 from seacue.arrays import FloatArray
@@ -563,6 +562,8 @@ class OceanSurface:
         ndarray, shape (n, n)
             ``eta[ix, iy]`` [m], positive up, at ``(ix dx, iy dx)``.
         """
+        import scipy.fft  # here, not at start-up: scipy.fft takes about 0.3 s to import
+
         return scipy.fft.irfft2(
             self._spectrum(t), s=(self._n, self._n), norm="forward", workers=self._workers
         )
@@ -587,6 +588,8 @@ class OceanSurface:
             grid (the linear field); the displaced (choppy) surface passes through
             ``(x + disp_x, y + disp_y, height)``.
         """
+        import scipy.fft
+
         h = self._spectrum(t)
         n = self._n
         names = ("slope_x", "slope_y", "disp_x", "disp_y")

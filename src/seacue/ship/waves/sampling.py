@@ -41,7 +41,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.fft
 from numpy.typing import ArrayLike, NDArray
 
 from seacue.arrays import FloatArray
@@ -109,6 +108,8 @@ class PointSampler:
         ``mx`` at its own ``x``; the sum over ``my`` at its ``y`` is then done directly
         (``n/2 + 1`` terms per point).
         """
+        import scipy.fft  # here, not at start-up: scipy.fft takes about 0.3 s to import
+
         half, fine = self.n // 2, self._fine
         pad = self._pad  # rows n/2 .. 2n - n/2 stay zero
         np.multiply(h[:half], self._deconv[:half, None], out=pad[:half])
