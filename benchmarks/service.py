@@ -151,7 +151,7 @@ def compute(ticks: int) -> dict[str, object]:
         "washout_compiled": wo is not py,
         "source_and_python_washout_us": _pct(t_py),
         "whole_tick_no_network_us": _pct(t_tick),
-        "cue_gain_during_timing": runner._fade.gain,
+        "cue_gain_during_timing": runner.cue_gain,
         "goal_p99_us": 200.0,
     }
 
@@ -176,8 +176,7 @@ def run_at(rate_hz: float, seconds: float, realtime: bool) -> dict[str, object]:
         finally:
             runner.transport.close()
         sched = runner.scheduler
-        n = min(sched.ticks, sched._jitter.size)
-        late = sched._jitter[:n] * 1e3  # ms
+        late = sched.wake_latencies_s() * 1e3  # ms
         period = np.diff(late)  # actual period minus nominal [ms]
         rig.stop()
     t = res["timing"]
@@ -311,7 +310,7 @@ def flood_run(rate_hz: float, seconds: float, datagrams_hz: float) -> dict[str, 
         def drive() -> None:
             t_end = time.monotonic() + 60.0
             while time.monotonic() < t_end and not (
-                runner.session.phase is Phase.RUNNING and runner._fade.gain >= 1.0
+                runner.session.phase is Phase.RUNNING and runner.cue_gain >= 1.0
             ):
                 time.sleep(0.05)
             span = seconds / 3.0

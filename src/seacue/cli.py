@@ -140,11 +140,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
         return 2
 
     with KeyReader(enabled=not args.no_keys) as keys:
-        runner = ServiceRunner(cfg, status=_status_line, keys=keys.poll if keys.active else None)
-        try:
+        poll = keys.poll if keys.active else None
+        with ServiceRunner(cfg, status=_status_line, keys=poll) as runner:
             res = runner.run()
-        finally:
-            runner.transport.close()
     path = runner.write_telemetry()
     if path:
         res["telemetry_file"] = path

@@ -98,7 +98,7 @@ def test_issue_case_absurd_json_lines_do_not_pin_the_platform(service_tools):
     p = np.array(poses)
     # Level, still input: the cue stays at neutral (1e-6 rad / m: round-off of the filters).
     assert np.max(np.abs(p[150:])) < 1e-6
-    assert runner._fade.gain == 1.0
+    assert runner.cue_gain == 1.0
 
 
 def test_ship_source_checks_each_sample(monkeypatch):

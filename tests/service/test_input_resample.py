@@ -69,7 +69,7 @@ def roll_run(
                 j += 1
             link.now = now
             lengths.append(runner.tick(now, now).lengths.copy())
-            gains.append(runner._fade.gain)
+            gains.append(runner.cue_gain)
     finally:
         tx.close()
         src.close()

@@ -84,9 +84,9 @@ def _run(cfg, link, source, seconds, stop_at=None):
         link.now = now
         if stop_at is not None and now >= stop_at:
             runner.request_stop("test")
-            if not runner._park_sent and runner._fade.gain <= 0.0:
+            if not runner.stop.park_sent and runner.cue_gain <= 0.0:
                 runner.session.request_park()
-                runner._park_sent = True
+                runner.stop.park_sent = True
         runner.tick(now, now)
     return runner
 

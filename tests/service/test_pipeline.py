@@ -123,7 +123,7 @@ def test_operator_pause_fades_to_neutral_and_resume_brings_the_cue_back(service_
             keys.append("p")  # pause, then resume
             runner.poll_operator(k * DT)
         runner.tick(k * DT, k * DT)
-        gains.append(runner._fade.gain)
+        gains.append(runner.cue_gain)
     g = np.array(gains)
     assert g[290] == 1.0  # fully cued before the pause
     assert np.all(g[360:600] == 0.0)  # faded out within fade_s (50 ticks) and held

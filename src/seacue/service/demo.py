@@ -64,11 +64,8 @@ def run_demo(
     telemetry = None if out is None else str(out / "telemetry.csv")
     with MockRigProcess(["--json"], capture_stdout=True) as rig:
         cfg = demo_config(duration_s, rate_hz, rig.port, telemetry)
-        runner = ServiceRunner(cfg)
-        try:
+        with ServiceRunner(cfg) as runner:
             summary = runner.run()
-        finally:
-            runner.transport.close()
         exit_code = rig.stop()
     summary["duration_s"] = float(duration_s)
     summary["mock_rig_exit_code"] = exit_code

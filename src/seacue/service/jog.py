@@ -222,14 +222,11 @@ def run_jog(
     def cue(t: float) -> FloatArray:
         return holder["path"](t)
 
-    runner = JogRunner(cfg, source=JogSource(), transport=transport, cue=cue)
-    try:
+    with JogRunner(cfg, source=JogSource(), transport=transport, cue=cue) as runner:
         holder["path"] = jog_cue(cfg.geometry, runner.band, runner.pose_box, **jog_kw)
         if status is not None:
             runner.status_cb = lambda _line: status(runner.jog_line())
         res = runner.run()
-    finally:
-        runner.transport.close()
     res["jog"] = {**{k: v for k, v in jog_kw.items() if v is not None}, **runner.jog_report()}
     res["jog"]["cycles"] = cycles
     return res
@@ -246,7 +243,7 @@ class JogRunner(ServiceRunner):
 
     def tick(self, now: float, mono: float) -> Any:
         sp = super().tick(now, mono)
-        st = self._last_status
+        st = self.feedback.last
         if self.phase in ("soft_start", "running") and st is not None and st.lengths is not None:
             self._cmd.append(self.session.sent.lengths.copy())
             self._meas.append(np.asarray(st.lengths, dtype=np.float64))
@@ -254,13 +251,13 @@ class JogRunner(ServiceRunner):
 
     def jog_line(self) -> str:
         """Commanded and measured lengths side by side [m]."""
-        st = self._last_status
+        st = self.feedback.last
         cmd = " ".join(f"{v:.4f}" for v in self.session.sent.lengths)
         meas = "-"
         if st is not None and st.lengths is not None:
             meas = " ".join(f"{v:.4f}" for v in st.lengths)
         return (
-            f"jog t {self._now:6.1f} s | {self.phase} | cue {self._fade.gain:.2f} | "
+            f"jog t {self._now:6.1f} s | {self.phase} | cue {self.cue_gain:.2f} | "
             f"cmd {cmd} | measured {meas}"
         )
 

@@ -6,9 +6,7 @@ Each tick, on a fixed-rate monotonic schedule
 1. read the rig's feedback (decoded by the protocol's codec) and the newest vehicle-motion
    sample from the source;
 2. move the **cue gain** ``g`` (0 = neutral, 1 = full cue) toward its target along a raised
-   cosine: up over ``engage.soft_start_s`` after the rig engaged (the soft start) and over
-   ``source.fade_s`` after a pause or a stale source, down over ``source.fade_s`` when the
-   source goes stale or the operator pauses, and over ``engage.park_fade_s`` when stopping;
+   cosine (soft start, pause, stale source, park fade: :mod:`seacue.service.cue`);
 3. run the washout on the sample (held while fading) and scale its pose by ``g``; when a fade
    reaches neutral the washout is reset, so a resumed cue starts from rest;
 4. apply the limits: the codec's pose envelope (Moog DOF mode), the workspace limiter (an
@@ -35,15 +33,13 @@ Steps 3 and 4 run compiled where a C compiler is available: the washout step
 (:mod:`seacue.platform.limitfast`), the same formulas as the Python blocks (tests compare
 them); the pose limiter, resets and anything non-finite take the Python path.
 
-Lost packets show in two counters: ``feedback_missing_ticks`` (ticks without any feedback)
-and ``link_gaps`` (commands the rig's feedback sequence skipped: commands lost on the way out,
-or the feedback that would have acknowledged them lost on the way back).
-
-Stopping (SIGINT, SIGTERM, the configured duration, the end of a replay, the operator's ``q``)
-fades the cue to neutral over ``park_fade_s``, then parks the rig and waits (bounded by
-``park_timeout_s``) until it reports PARKED. A rig fault or lost feedback latches FAULT in the
-session, which parks the rig; the service then stops unless an operator console is attached,
-where ``r`` resets the latch and ``e`` engages again.
+Each piece has its own module: the cue gain and the washout (:mod:`seacue.service.cue`), the
+feedback and the source's sample (:mod:`seacue.service.inputs`), stopping and parking
+(:mod:`seacue.service.stopping`), the counters, the status line and the summary
+(:mod:`seacue.service.runstats`, :mod:`seacue.service.report`), the codec of the configured
+protocol (:mod:`seacue.service.codecs`) and the timing (:mod:`seacue.service.scheduler`).
+The runner holds them together and owns its transport: used as a context manager
+(``with ServiceRunner(cfg) as runner: runner.run()``) it closes the link on the way out.
 """
 
 from __future__ import annotations
@@ -51,12 +47,10 @@ from __future__ import annotations
 import dataclasses
 import logging
 import math
-import os
 import signal
-from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Any
+from types import TracebackType
+from typing import Any, Self
 
 import numpy as np
 
@@ -64,127 +58,39 @@ from seacue.arrays import FloatArray
 from seacue.cueing.classical import ClassicalWashout
 from seacue.cueing.washfast import CompiledWashout, compiled_washout
 from seacue.errors import ConfigError, KinematicsError
-from seacue.link.codec import Phase, RigCodec, RigSession, RigStatus, Setpoint, StatusState
+from seacue.link.codec import Phase, RigSession, Setpoint
 from seacue.link.transport import RigTransport, open_transport
 from seacue.platform.gate import FollowingMonitor, MotionGate
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
 from seacue.platform.limitfast import compiled_limit
 from seacue.platform.workspace import ActuatorRateLimiter, Workspace
+from seacue.service import report
+from seacue.service.codecs import make_codec
 from seacue.service.config import ServiceConfig
+from seacue.service.cue import CueShaper
+from seacue.service.inputs import RigFeedback, SourceInput
 from seacue.service.iothread import ThreadedSender
-from seacue.service.scheduler import FixedRateScheduler
+from seacue.service.runstats import RunStats, format_counts
+from seacue.service.scheduler import FixedRateScheduler, apply_realtime
 from seacue.service.sources import MotionSource, make_source
-from seacue.service.telemetry import NO_FEEDBACK, open_telemetry
+from seacue.service.stopping import ExitCode, StopControl
+from seacue.service.telemetry import open_telemetry
 
 __all__ = ["ExitCode", "ServiceRunner", "make_codec"]
 
 log = logging.getLogger(__name__)
 
-
-class ExitCode:
-    """Exit statuses of ``seacue run``."""
-
-    OK = 0  #: stopped and parked
-    CONFIG = 2  #: bad configuration or input (nothing was sent)
-    FAULT = 3  #: a fault was latched (rig fault, lost feedback, an internal error); parked
-    NOT_PARKED = 4  #: the rig did not report PARKED within the park timeout
-    NO_INPUT = 5  #: input arrived but every sample was rejected (nothing was cued)
-
-
-def make_codec(cfg: ServiceConfig) -> RigCodec:
-    """The codec of ``cfg.link.protocol``."""
-    g = cfg.geometry
-    if cfg.link.protocol == "native":
-        from seacue.link.native import NativeCodec
-
-        # No geometry: forward kinematics of every feedback would cost ~50 us per tick; the
-        # stroke still guards every command on the wire.
-        return NativeCodec(None, stroke=g.stroke, **_native_key(cfg))
-    if cfg.link.protocol == "moog":
-        from seacue.link.moog import MoogCodec
-
-        return MoogCodec(cfg.moog, g)
-    if cfg.link.protocol == "template":
-        from seacue.link.template import TemplateCodec
-
-        return TemplateCodec(cfg.template, g.stroke, geometry=g)
-    raise ConfigError(f"link.protocol: unknown protocol {cfg.link.protocol!r}")
-
-
-def _native_key(cfg: ServiceConfig) -> dict[str, Any]:
-    """``key=`` for the native codec when ``link.key_file`` is set (protocol v2)."""
-    if not cfg.link.key_file:
-        return {}
-    from seacue.wire import load_key
-
-    return {"key": load_key(cfg.link.key_file, "link.key_file")}
-
-
 #: The expected lag of a rig and its feedback [s] for the following-error check: a servo time
 #: constant of a few tens of ms plus one feedback period (the mock rig: 0.02 s + 0.02 s).
 RIG_LAG_S = 0.05
 
-#: A washout pose beyond these is not a cue but a broken filter state [m, rad]: it is
-#: discarded and the washout reset through the stale-source fade.
-WASHOUT_POSE_MAX = (2.0, 2.0, 2.0, 1.0, 1.0, 1.0)
-
-
-def _counts(counts: Any) -> str:
-    """``"a 3, b 1"`` for a reason -> count mapping (largest first)."""
-    items = sorted(dict(counts).items(), key=lambda kv: -kv[1])
-    return ", ".join(f"{k} {v}" for k, v in items)
-
-
-def _plausible_pose(pose: FloatArray) -> bool:
-    """True if ``pose`` is finite and within :data:`WASHOUT_POSE_MAX`."""
-    if pose.shape != (6,):
-        return False
-    for v, m in zip(pose.tolist(), WASHOUT_POSE_MAX, strict=True):
-        if not -m <= v <= m:  # NaN fails too
-            return False
-    return True
-
-
-@dataclass
-class _Fade:
-    """A raised-cosine gain between 0 and 1 driven by a linear ramp variable."""
-
-    ramp: float = 0.0
-
-    @property
-    def gain(self) -> float:
-        return 0.5 - 0.5 * math.cos(math.pi * self.ramp)
-
-    def toward(self, target: float, dt: float, duration: float) -> None:
-        step = 1.0 if duration <= 0.0 else dt / duration
-        if target > self.ramp:
-            self.ramp = min(target, self.ramp + step)
-        elif target < self.ramp:
-            self.ramp = max(target, self.ramp - step)
-
-
-@dataclass
-class RunStats:
-    """Counters of a run."""
-
-    ticks: int = 0
-    held_unsafe: Counter[str] = field(default_factory=Counter)
-    limited_ticks: int = 0
-    rate_limited_ticks: int = 0
-    stale_events: int = 0
-    pauses: int = 0
-    min_length: float = math.inf
-    max_length: float = -math.inf
-    max_stroke_use: float = 0.0
-    feedback_missing_ticks: int = 0
-    link_gaps: int = 0
-    washout_resets: int = 0
-    errors: int = 0
-
 
 class ServiceRunner:
     """Runs the service for one configuration.
+
+    A context manager: the transport (the configured link, or the one given) is the runner's
+    and is closed when the ``with`` block ends, however it ends (:meth:`close`).
 
     Parameters
     ----------
@@ -193,7 +99,7 @@ class ServiceRunner:
     source : MotionSource, optional
         Overrides the configured source (tests, demo).
     transport : RigTransport, optional
-        Overrides the configured link.
+        Overrides the configured link; the runner closes it in :meth:`close`.
     status : callable, optional
         Receives the status line every ``status_interval_s``.
     keys : callable, optional
@@ -275,68 +181,115 @@ class ServiceRunner:
             gate=self.gate,
             following=following,
         )
+        self.stats = RunStats()
         # Opened (header written, the format's dependency imported) before the source and the
         # link, and so before anything is sent; raises ConfigError naming telemetry.file /
         # telemetry.format.
         self.telemetry = open_telemetry(cfg)
-        self._cue_fn = cue
-        if cue is not None and source is None:
-            raise ConfigError("a cue function needs its source (seacue.service.jog.JogSource)")
-        self.source = source if source is not None else make_source(cfg.source, self.dt)
-        if transport is None:
-            link = open_transport(cfg.link.url)
-            transport = ThreadedSender(link) if cfg.send_thread else link
-        self.transport = transport
+        self.transport: Any = None
+        self._closed = False
+        try:
+            if cue is not None and source is None:
+                raise ConfigError("a cue function needs its source (seacue.service.jog.JogSource)")
+            self.input = SourceInput(
+                source if source is not None else make_source(cfg.source, cfg.dt)
+            )
+            self._source_open = True
+            if transport is None:
+                link = open_transport(cfg.link.url)
+                transport = ThreadedSender(link) if cfg.send_thread else link
+            self.transport = transport
+        except BaseException:
+            self.close()  # what was opened so far (the telemetry file)
+            raise
         # Native feedback over a serial line arrives as a byte stream, not datagrams.
-        self._framer: Any = None
+        framer: Any = None
         if cfg.link.protocol == "native" and cfg.link.url.startswith(("serial:", "loop:")):
             from seacue.link.native import FEEDBACK_MAGIC, NativeStreamDecoder
 
-            self._framer = NativeStreamDecoder(FEEDBACK_MAGIC, getattr(self.codec, "key", None))
+            framer = NativeStreamDecoder(FEEDBACK_MAGIC, getattr(self.codec, "key", None))
+        self.feedback = RigFeedback(self.stats, framer)
+        self.cue_shaper = CueShaper(cfg, self.stats, cue)
+        self.stop = StopControl(cfg, self.stats)
         self.status_cb = status
         self.keys = keys
-        self.stats = RunStats()
-        capacity = round(max(cfg.duration_s, 60.0) * cfg.rate_hz) + 1
-        self.scheduler = FixedRateScheduler(cfg.rate_hz, min(capacity, 10_000_000))
+        self.scheduler = FixedRateScheduler(cfg.rate_hz)
+        #: what :func:`~seacue.service.scheduler.apply_realtime` applied (set by :meth:`run`)
+        self.scheduling: dict[str, Any] = {}
         self._lo, self._hi = lo, hi
         self._home = home
         self._up = self._hi - self._home
         self._down = self._home - self._lo
         self._neutral = Setpoint.neutral(g)
         self._last_safe = self._neutral
-        self._fade = _Fade()
-        self._sample: tuple[FloatArray, FloatArray, FloatArray] | None = None
-        self._sample_t = -math.inf
-        self._stale = True
-        self._paused = False
-        self._fresh_engage = True
-        self._washout_clean = True
-        self._washout_bad_until = -math.inf
-        self._last_cue = np.zeros(6)
-        self._cue_t0: float | None = None
-        self._stop_reason: str | None = None
-        self._stop_t = 0.0
-        self._park_sent = False
         self._signals: dict[int, Any] = {}
-        self._statuses: list[RigStatus] = []
-        self._last_status: RigStatus | None = None
-        self._last_status_t = -math.inf
         self._now = 0.0
         self.sent = 0
         self._use = 0.0
-        self._fb_seq: int | None = None
-        self._failure: str | None = None
-        self._phases: list[str] = []
-        self._warned_stale_reason: set[str] = set()
-        self.exit_code = ExitCode.OK
+        #: the service's phases in order, each once per change
+        self.phases: list[str] = []
+
+    # -- ownership ----------------------------------------------------------------------------
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Close the telemetry file, the source and the transport (idempotent). :meth:`run`
+        closes the first two itself; the transport stays open until here, so that a caller
+        can still read from it after the run."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self.close_telemetry()
+            if getattr(self, "_source_open", False):
+                self._source_open = False
+                self.input.source.close()
+        finally:
+            if self.transport is not None:
+                self.transport.close()
+
+    # -- views --------------------------------------------------------------------------------
+
+    @property
+    def source(self) -> MotionSource:
+        """The motion source."""
+        return self.input.source
+
+    @property
+    def cue_gain(self) -> float:
+        """The cue gain now [0-1] (0 = neutral, 1 = full cue)."""
+        return self.cue_shaper.gain
+
+    @property
+    def stroke_use(self) -> float:
+        """The newest tick's stroke use (the share of the band's half-width) [0-1]."""
+        return self._use
+
+    @property
+    def tick_time(self) -> float:
+        """The newest tick's time [s since start]."""
+        return self._now
+
+    @property
+    def exit_code(self) -> int:
+        """The run's exit status (:class:`ExitCode`)."""
+        return self.stop.exit_code
 
     # -- operator -----------------------------------------------------------------------------
 
     def request_stop(self, reason: str) -> None:
         """Fade to neutral, park and end the run."""
-        if self._stop_reason is None:
-            log.info("stopping: %s", reason)
-            self._stop_reason = reason
+        self.stop.request(reason)
 
     def _on_signal(self, signum: int, _frame: object) -> None:
         self.request_stop(signal.Signals(signum).name)
@@ -346,113 +299,39 @@ class ServiceRunner:
         if self.keys is None:
             return
         key = self.keys()
+        cue = self.cue_shaper
         if key == "p":
-            self._paused = not self._paused
-            self.stats.pauses += self._paused
-            log.info("operator: %s", "pause" if self._paused else "resume")
+            cue.paused = not cue.paused
+            self.stats.pauses += cue.paused
+            log.info("operator: %s", "pause" if cue.paused else "resume")
         elif key == "q":
             self.request_stop("operator")
         elif key == "r" and self.session.phase is Phase.FAULT:
             log.info("operator: reset the fault latch")
             self.session.reset(now)
         elif key == "e" and self.session.phase in (Phase.READY, Phase.PARKED):
-            self._fresh_engage = True
+            cue.fresh_engage = True
             self.session.request_engage()
 
     # -- one tick -----------------------------------------------------------------------------
 
     def _read_inputs(self, now: float, mono: float) -> None:
-        self._statuses = []
-        for data in self.transport.receive():
-            if self._framer is None:
-                self._statuses.extend(self.codec.decode(data))
-            else:  # a byte stream (serial): find the messages in it first
-                for msg in self._framer.feed(data):
-                    self._statuses.extend(self.codec.decode(msg))
-        if self._statuses:
-            self._last_status = self._statuses[-1]
-            self._last_status_t = now
-        elif self.codec.has_feedback and self.sent:
-            self.stats.feedback_missing_ticks += 1
-        ours = getattr(self.codec, "sent_seq", None)  # native: gaps only between our seqs
-        for st in self._statuses:
-            if st.seq is not None and (ours is None or ours(st.seq)):
-                if self._fb_seq is not None:
-                    jump = (st.seq - self._fb_seq) & 0xFFFFFFFF
-                    if 1 < jump < 0x80000000:
-                        self.stats.link_gaps += jump - 1
-                self._fb_seq = st.seq
-        sample = self.source.read(mono)
-        if sample is not None:
-            self._sample = sample
-            self._sample_t = now
-
-    def _source_age(self, now: float, mono: float) -> float:
-        """Seconds since the newest accepted input sample (the source's own clock where it
-        has one: an external simulator's samples are resampled, so a sample every tick does
-        not mean new input)."""
-        age = getattr(self.source, "age", None)
-        if age is not None:
-            return float(age(mono))
-        return now - self._sample_t
+        self.feedback.read(self.transport.receive(), self.codec, now, self.sent > 0)
+        self.input.read(now, mono)
 
     def _cue(self, now: float, mono: float) -> FloatArray:
         """The cue pose (washout times the cue gain) before limits."""
-        cfg = self.cfg
-        age = self._source_age(now, mono)
-        broken = now < self._washout_bad_until
-        stale = self._sample is None or age > cfg.source.stale_s or self.source.finished or broken
-        if stale and not self._stale:
-            self.stats.stale_events += 1
-            if self._stop_reason is None and not self.source.finished and not broken:
-                log.warning("source stale (no sample for %.3f s): fading to neutral", age)
-        elif self._stale and not stale and self.stats.ticks > 0:
-            log.info("source back: blending the cue in again")
-        self._stale = stale
-        running = self.session.phase is Phase.RUNNING
-        want = running and not stale and not self._paused and self._stop_reason is None
-        if want:
-            duration = cfg.engage.soft_start_s if self._fresh_engage else cfg.source.fade_s
-        else:
-            duration = cfg.engage.park_fade_s if self._stop_reason else cfg.source.fade_s
-        self._fade.toward(1.0 if want else 0.0, self.dt, duration)
-        if self._fade.ramp >= 1.0:
-            self._fresh_engage = False
-        gain = self._fade.gain
-        if self._failure is not None or broken:
-            # After an internal error or a broken washout state: no washout step, the last
-            # good cue faded to neutral.
-            return gain * self._last_cue
-        if gain <= 0.0 or self._sample is None:
-            if not self._washout_clean:
-                self.washout.reset()
-                self._washout_clean = True
-            self._cue_t0 = None
-            return np.zeros(6)
-        self._washout_clean = False
-        if self._cue_fn is not None:
-            if self._cue_t0 is None:
-                self._cue_t0 = now
-            pose = np.asarray(self._cue_fn(now - self._cue_t0), dtype=np.float64)
-        else:
-            f, w, e = self._sample
-            pose = self.washout.step(f, w, e)
-        if not _plausible_pose(pose):
-            # A filter state gone non-finite or absurd: discard it, reset the washout and fade
-            # through the stale-source path (the cue comes back from rest).
-            self.stats.washout_resets += 1
-            log.warning(
-                "washout output %s is not a cue: resetting the washout and fading to neutral "
-                "(%d time(s))",
-                np.round(pose, 4).tolist(),
-                self.stats.washout_resets,
-            )
-            self.washout.reset()
-            self._washout_clean = True
-            self._washout_bad_until = now + cfg.source.fade_s + cfg.source.stale_s
-            return gain * self._last_cue
-        self._last_cue = pose
-        return gain * pose
+        inp = self.input
+        return self.cue_shaper.step(
+            self.washout,
+            now,
+            inp.sample,
+            inp.age(now, mono),
+            finished=self.source.finished,
+            running=self.session.phase is Phase.RUNNING,
+            stopping=self.stop.reason is not None,
+            failed=self.stop.failure is not None,
+        )
 
     def _limit(self, pose: FloatArray) -> Setpoint:
         """Workspace limiter, IK, rate limiter, and the final gate.
@@ -563,9 +442,9 @@ class ServiceRunner:
         apart from ``running``."""
         ph = self.session.phase
         if ph is Phase.RUNNING:
-            if self._stop_reason is not None and not self._park_sent:
+            if self.stop.reason is not None and not self.stop.park_sent:
                 return Phase.PARK_FADE.value
-            if self._fresh_engage:
+            if self.cue_shaper.fresh_engage:
                 return Phase.SOFT_START.value
         return ph.value
 
@@ -575,12 +454,12 @@ class ServiceRunner:
         self._read_inputs(now, mono)
         pose = self._cue(now, mono)
         sp = self._limit(pose)
-        self._send(self.session.tick(now, sp, self._statuses))
+        self._send(self.session.tick(now, sp, self.feedback.statuses))
         if self.session.resync:
             sp = self._resync()
         phase = self.phase
-        if not self._phases or self._phases[-1] != phase:
-            self._phases.append(phase)
+        if not self.phases or self.phases[-1] != phase:
+            self.phases.append(phase)
         self.stats.ticks += 1
         l_min, l_max = float(sp.lengths.min()), float(sp.lengths.max())
         self.stats.min_length = min(self.stats.min_length, l_min)
@@ -598,24 +477,6 @@ class ServiceRunner:
         self.stats.max_stroke_use = max(self.stats.max_stroke_use, use)
         self._use = use
         return sp
-
-    def _on_error(self, exc: BaseException, now: float) -> None:
-        """An exception in a tick: fade to neutral from the last safe setpoint, park, and
-        end with :attr:`ExitCode.FAULT` (the summary says what happened)."""
-        self.stats.errors += 1
-        if self._failure is None:
-            self._failure = f"{type(exc).__name__}: {exc}"
-            log.error(
-                "internal error in the tick at %.3f s (%s): fading to neutral from the last "
-                "safe setpoint and parking",
-                now,
-                self._failure,
-                exc_info=exc,
-            )
-            self.exit_code = ExitCode.FAULT
-            self.request_stop(f"internal error: {self._failure}")
-        elif self.stats.errors in (2, 10, 100):
-            log.error("internal error again (%d so far): %s", self.stats.errors, exc)
 
     def _failsafe_park(self) -> bool:
         """Ticks keep failing: send PARK straight from the codec. False if even that fails."""
@@ -640,40 +501,24 @@ class ServiceRunner:
         for s, h in self._signals.items():
             signal.signal(s, h)
 
-    def _realtime(self) -> dict[str, Any]:
-        """Apply the configured CPU pinning and real-time priority; report what took effect."""
-        cfg = self.cfg
-        got: dict[str, Any] = {"cpu": None, "realtime_priority": 0}
-        if cfg.cpu >= 0:
-            try:
-                os.sched_setaffinity(0, {cfg.cpu})
-                got["cpu"] = cfg.cpu
-            except (AttributeError, OSError) as exc:
-                log.warning("service.cpu = %d not applied: %s", cfg.cpu, exc)
-        if cfg.realtime_priority > 0:
-            try:
-                os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(cfg.realtime_priority))
-                got["realtime_priority"] = cfg.realtime_priority
-            except (AttributeError, OSError) as exc:
-                log.warning(
-                    "service.realtime_priority = %d not applied (%s): running with "
-                    "normal scheduling",
-                    cfg.realtime_priority,
-                    exc,
-                )
-        return got
+    def _parked(self) -> bool:
+        return self.stop.parked(
+            self.session.phase, self.feedback, self._now, self.codec.has_feedback
+        )
 
     def run(self) -> dict[str, Any]:
         """Run until stopped and parked; returns the summary (see :meth:`summary`).
 
         Nothing ends the loop without a park: an exception in a tick is logged, the cue
         fades to neutral from the last safe setpoint through the limits, and PARK follows
-        (:meth:`_on_error`); if ticks keep failing, PARK is sent straight from the codec.
-        After a fault with a silent rig, the run ends once the rig has been silent for three
-        feedback timeouts after PARK went out (``rig_final_state`` is then ``UNKNOWN``).
+        (:meth:`StopControl.on_error <seacue.service.stopping.StopControl.on_error>`); if
+        ticks keep failing, PARK is sent straight from the codec. After a fault with a silent
+        rig, the run ends once the rig has been silent for three feedback timeouts after PARK
+        went out (``rig_final_state`` is then ``UNKNOWN``).
         """
         cfg = self.cfg
-        self._sched_info = self._realtime()
+        stop = self.stop
+        self.scheduling = apply_realtime(cfg.cpu, cfg.realtime_priority)
         sched = self.scheduler
         self._install_signals()
         if cfg.engage.auto_engage:
@@ -681,10 +526,6 @@ class ServiceRunner:
         t0 = sched.start()
         self.source.start(t0)
         next_status = cfg.status_interval_s
-        park_deadline = math.inf
-        fault_t: float | None = None
-        silent_s = 3.0 * cfg.link.feedback_timeout_s
-        failing = 0
         try:
             while True:
                 now = sched.wait()
@@ -696,239 +537,54 @@ class ServiceRunner:
                 if self.source.finished:
                     self.request_stop("end of replay")
                 phase = self.session.phase
-                if (
-                    phase is Phase.CONNECTING
-                    and now > cfg.engage.engage_timeout_s
-                    and self._stop_reason is None
-                ):
-                    log.error(
-                        "the rig at %s did not answer within %.1f s",
-                        cfg.link.url,
-                        cfg.engage.engage_timeout_s,
-                    )
-                    self.exit_code = ExitCode.FAULT
-                    self.request_stop("no answer from the rig")
-                if phase is Phase.FAULT and fault_t is None:
-                    fault_t = now
-                    self.exit_code = ExitCode.FAULT
-                    log.error("rig session fault: %s", self.session.error)
-                    if self.keys is None:
-                        self.request_stop(f"fault: {self.session.error}")
-                elif phase is not Phase.FAULT:
-                    fault_t = None
-                if self._stop_reason is not None and not self._park_sent:
-                    idle = phase not in (Phase.RUNNING,) or self._fade.gain <= 0.0
-                    if idle:
-                        self.session.request_park()
-                        self._park_sent = True
-                        park_deadline = now + cfg.engage.park_timeout_s
+                stop.watch(now, phase, self.session.error, console=self.keys is not None)
+                if stop.park_due(now, phase is not Phase.RUNNING or self.cue_gain <= 0.0):
+                    self.session.request_park()
                 try:
-                    if failing >= 3:
+                    if stop.failing >= 3:
                         if not self._failsafe_park():
                             break
                         sp = self._last_safe
                     else:
                         sp = self.tick(now, mono)
-                        failing = 0
+                        stop.failing = 0
                 except Exception as exc:  # nothing may end the loop without a park
-                    failing += 1
-                    self._on_error(exc, now)
+                    stop.tick_failed(exc, now)
                     sp = self._last_safe
-                    if failing >= 3 and not self._park_sent:
-                        # The ticks themselves fail: PARK straight from the codec from now on.
-                        self._park_sent = True
-                        park_deadline = now + cfg.engage.park_timeout_s
-                if self.telemetry is not None:
-                    self._record(now, sp)
+                self._record(now, sp)
                 sched.done()
                 if self.status_cb is not None and cfg.status_interval_s > 0 and now >= next_status:
                     self.status_cb(self.status_line(now))
                     next_status = now + cfg.status_interval_s
-                if fault_t is not None and self.codec.has_feedback and self._stop_reason:
-                    quiet = now - max(self._last_status_t, fault_t)
-                    if not self._parked() and quiet > silent_s:
-                        log.error(
-                            "the rig has been silent for %.2f s since the fault; PARK was sent. "
-                            "Its last state was %s, %.2f s ago: check the rig itself",
-                            quiet,
-                            self._last_seen_state(),
-                            now - self._last_status_t,
-                        )
-                        break
-                if self._park_sent or failing >= 3:
-                    if self._parked():
-                        break
-                    if now > park_deadline:
-                        log.error(
-                            "the rig did not report PARKED within %.1f s", cfg.engage.park_timeout_s
-                        )
-                        if self.exit_code == ExitCode.OK:
-                            self.exit_code = ExitCode.NOT_PARKED
-                        break
+                if stop.should_end(now, self._parked, self.feedback, self.codec.has_feedback):
+                    break
         finally:
             try:
                 self.close_telemetry()  # before the signal handlers go: a Ctrl-C cannot cut it
             finally:
                 self._restore_signals()
+                self._source_open = False
                 self.source.close()
-        if self.exit_code == ExitCode.OK and self._all_input_rejected():
+        if stop.exit_code == ExitCode.OK and report.all_input_rejected(self.source):
+            rejected = report.input_rejected(self)
             log.error(
                 "no input sample was accepted (%d rejected: %s): nothing was cued",
-                sum(self._input_rejected().values()),
-                _counts(self._input_rejected()),
+                sum(rejected.values()),
+                format_counts(rejected),
             )
-            self.exit_code = ExitCode.NO_INPUT
+            stop.exit_code = ExitCode.NO_INPUT
         return self.summary()
 
-    def _input_rejected(self) -> dict[str, int]:
-        """Input rejections by reason: the source's, and washout states discarded."""
-        out = dict(getattr(self.source, "rejected", None) or {})
-        if not out:
-            out = dict(self.source.stats().get("rejected", {}))
-        if self.stats.washout_resets:
-            out["washout_state"] = self.stats.washout_resets
-        return out
-
-    def _all_input_rejected(self) -> bool:
-        accepted = getattr(self.source, "accepted", None)
-        if accepted is None:
-            accepted = self.source.stats().get("accepted", 1)
-        rejected = getattr(self.source, "rejected", None) or self.source.stats().get("rejected")
-        return accepted == 0 and bool(rejected) and sum(rejected.values()) > 0
-
-    def _last_seen_state(self) -> str:
-        st = self._last_status
-        return "NONE" if st is None else st.state.name
-
-    def _parked(self) -> bool:
-        ph = self.session.phase
-        if ph in (Phase.PARKED, Phase.READY, Phase.CONNECTING):
-            return True  # parked, or never engaged
-        st = self._last_status
-        fresh = (
-            st is not None and self._last_status_t >= self._now - self.cfg.link.feedback_timeout_s
-        )
-        if ph is Phase.FAULT or self._failure is not None:
-            return (not self.codec.has_feedback) or (
-                fresh and st is not None and st.state is StatusState.PARKED
-            )
-        return False
-
     def _record(self, now: float, sp: Setpoint) -> None:
-        st = self._last_status
-        sched = self.scheduler
-        k = min(sched.ticks - 1, sched._compute.size - 1)
-        age = now - self._sample_t
-        age = age if age < math.inf else math.nan
-        input_age = self._source_age(now, sched._t0 + now)
-        rejected = getattr(self.source, "rejected", None)
-        n_rejected = (sum(rejected.values()) if rejected else 0) + self.stats.washout_resets
-        self.telemetry.record(  # type: ignore[union-attr]
-            now,
-            self._sample,
-            age,
-            self._fade.gain,
-            sp.pose,
-            self.phase,
-            sp.lengths,
-            None if st is None else st.lengths,
-            NO_FEEDBACK if st is None else st.state.name,
-            sched._compute[k] * 1e6 if k >= 0 else math.nan,
-            input_age if input_age < math.inf else math.nan,
-            getattr(self.source, "mode", None) or self.source.name,
-            self.session.intervention,
-            self.session.refusal,
-            n_rejected,
-        )
+        report.record(self, now, sp)
 
     def status_line(self, now: float) -> str:
-        """One line a person can watch: rate, jitter, input state, phase, rig state, stroke
-        use, and what was rejected, refused or stopped by the gate."""
-        sched = self.scheduler
-        n = min(sched.ticks, sched._jitter.size)
-        window = sched._jitter[max(0, n - int(self.cfg.rate_hz)) : n] * 1e3
-        jit = float(np.percentile(window, 99)) if window.size else 0.0
-        st = self._last_status
-        mono = sched._t0 + now
-        health = getattr(self.source, "health", None)
-        state = health(mono) if health is not None else None
-        age = self._source_age(now, mono)
-        if self._sample is None and state in (None, "ok"):
-            state = "no data yet"
-        if state is None:
-            state = "ok" if age <= self.cfg.source.stale_s else "silent"
-        text = f"input {self.source.name} {state}"
-        if math.isfinite(age):
-            text += f", age {age:.2f} s"
-        rejected = self._input_rejected()
-        if rejected:
-            text += f", rejected {_counts(rejected)}"
-        extra = ""
-        for label, counts in (
-            ("refused", self.session.codec_refusals),
-            ("gate", self.session.gate_interventions),
-            ("held", self.stats.held_unsafe),
-        ):
-            if counts:
-                extra += f" | {label} {_counts(counts)}"
-        if self.session.rig_faults:
-            extra += f" | rig faults {_counts(self.session.rig_faults)}"
-        return (
-            f"t {now:7.1f} s | {self.cfg.rate_hz:g} Hz, jitter p99 {jit:.2f} ms, "
-            f"misses {sched.deadline_misses} | {text} | cue {self._fade.gain:.2f} "
-            f"| {self.phase}, rig {st.state_name if st else '-'} | stroke "
-            f"{100 * self._use:.0f} %{extra}"
-        )
+        """One line a person can watch (:func:`seacue.service.report.status_line`)."""
+        return report.status_line(self, now)
 
     def summary(self) -> dict[str, Any]:
-        """What the run did, for ``--json``."""
-        t = self.scheduler.stats()
-        st = self._last_status
-        age = self._now - self._last_status_t if st is not None else None
-        # The last state is the final one only if the rig spoke in the last feedback timeout.
-        fresh = age is not None and age <= max(self.cfg.link.feedback_timeout_s, 2 * self.dt)
-        following = self.session.following
-        return {
-            "duration_s": round(self.stats.ticks * self.dt, 6),
-            "rate_hz": self.cfg.rate_hz,
-            "ticks": t.ticks,
-            "deadline_misses": t.deadline_misses,
-            "packets_sent": self.sent,
-            "feedback_received": getattr(self.codec, "accepted", 0),
-            "feedback_rejected": dict(self.codec.rejected),
-            "feedback_missing_ticks": self.stats.feedback_missing_ticks,
-            "link_gaps": self.stats.link_gaps,
-            "rig_final_state": st.state.name if (st is not None and fresh) else "UNKNOWN",
-            "rig_final_state_name": st.state_name if (st is not None and fresh) else None,
-            "rig_last_seen_state": None if st is None else st.state.name,
-            "rig_last_seen_age_s": None if age is None else round(age, 6),
-            "rig_faults": dict(self.session.rig_faults),
-            "session_phase": self.session.phase.value,
-            "session_error": self.session.error,
-            "phases": list(self._phases),
-            "stop_reason": self._stop_reason,
-            "error": self._failure,
-            "exit_code": self.exit_code,
-            "min_length_m": self.stats.min_length,
-            "max_length_m": self.stats.max_length,
-            "stroke_m": list(self.geometry.stroke),
-            "band_m": [self._lo, self._hi],
-            "max_stroke_use": self.stats.max_stroke_use,
-            "held_unsafe": sum(self.stats.held_unsafe.values()),
-            "held_unsafe_by_reason": dict(self.stats.held_unsafe),
-            "gate_interventions": dict(self.session.gate_interventions),
-            "codec_refusals": dict(self.session.codec_refusals),
-            "input_rejected": self._input_rejected(),
-            "following_error_max_m": None if following is None else following.largest_m,
-            "pose_limited_ticks": self.stats.limited_ticks,
-            "rate_limited_ticks": self.stats.rate_limited_ticks,
-            "source_stale_events": self.stats.stale_events,
-            "washout_resets": self.stats.washout_resets,
-            "source": self.source.stats(),
-            "timing": t.as_dict(),
-            "scheduling": getattr(self, "_sched_info", {}),
-            "telemetry_overflow": 0 if self.telemetry is None else self.telemetry.overflow,
-        }
+        """What the run did, for ``--json`` (:func:`seacue.service.report.summary`)."""
+        return report.summary(self)
 
     def close_telemetry(self) -> None:
         """Write the buffered telemetry rows and close the file (idempotent)."""
