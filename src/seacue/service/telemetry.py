@@ -38,6 +38,10 @@ last write, or when it is full. Memory does not grow with the run's length.
 The header (``#`` lines for CSV; key ``seacue`` of the schema metadata for Arrow and Parquet)
 holds the format version, the units and string values, and the whole config the run used, so
 a telemetry file says how it was made.
+
+This module writes; the columns and the header are in :mod:`seacue.service.telemetry_schema`,
+reading and recovery in :mod:`seacue.service.telemetry_read`, the plot in
+:mod:`seacue.service.telemetry_plot`. Their public names are importable from here too.
 """
 
 from __future__ import annotations
@@ -51,22 +55,42 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, Protocol
 
-import numpy as np
-from numpy.typing import NDArray
-
 from seacue.arrays import FloatArray
-from seacue.errors import ConfigError, SeacueError
-from seacue.link.codec import Phase, StatusState
+from seacue.errors import ConfigError
+from seacue.service.telemetry_plot import plot_telemetry
+from seacue.service.telemetry_read import (
+    read_telemetry,
+    read_telemetry_header,
+    recover_parquet,
+    stream_rows,
+)
+from seacue.service.telemetry_schema import (
+    COLUMNS,
+    FORMAT_VERSION,
+    INPUT_MODES,
+    INT_COLUMNS,
+    NO_FEEDBACK,
+    PARQUET_ROW_GROUP,
+    PHASES,
+    STRING_COLUMNS,
+    arrow_schema,
+    config_error,
+    header_lines,
+    import_pyarrow,
+    staging_path,
+)
 
 __all__ = [
     "COLUMNS",
     "FORMAT_VERSION",
     "INPUT_MODES",
     "NO_FEEDBACK",
+    "PARQUET_ROW_GROUP",
     "PHASES",
     "STRING_COLUMNS",
     "TelemetryWriter",
     "check_telemetry",
+    "header_lines",
     "open_telemetry",
     "plot_telemetry",
     "read_telemetry",
@@ -76,61 +100,14 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-FORMAT_VERSION = "seacue telemetry v3"
-
-#: The values of the ``phase`` column.
-PHASES = tuple(p.value for p in Phase)
-#: The values of the ``input_mode`` column.
-INPUT_MODES = ("interpolate", "extrapolate", "hold", "ship", "replay")
-#: ``rig_state`` before the first feedback (the other values are StatusState names).
-NO_FEEDBACK = "NONE"
-
-COLUMNS: tuple[str, ...] = (
-    *("t", "f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z", "roll", "pitch", "yaw"),
-    *("source_age", "cue_gain"),
-    *("pose_x", "pose_y", "pose_z", "pose_roll", "pose_pitch", "pose_yaw", "phase"),
-    *(f"cmd_l{i}" for i in range(1, 7)),
-    *(f"fb_l{i}" for i in range(1, 7)),
-    *("rig_state", "compute_us"),
-    *("input_age", "input_mode", "gate", "refusal", "input_rejected"),
-)
-#: Columns holding strings (the others are float64, ``input_rejected`` int64).
-STRING_COLUMNS = frozenset({"phase", "rig_state", "input_mode", "gate", "refusal"})
-_INT_COLUMNS = frozenset({"input_rejected"})
-
-#: Rows per Parquet row group when the Arrow stream is converted.
-PARQUET_ROW_GROUP = 65536
-
 _NAN6 = (math.nan,) * 6
 _NAN3 = (math.nan,) * 3
 #: Characters that would break a CSV line, and what they become in a string value.
 _UNSAFE = str.maketrans({",": ";", "\n": " ", "\r": " ", '"': "'"})
 _CSV_FMT = (
-    ",".join(
-        "%s" if c in STRING_COLUMNS else ("%d" if c in _INT_COLUMNS else "%r") for c in COLUMNS
-    )
+    ",".join("%s" if c in STRING_COLUMNS else ("%d" if c in INT_COLUMNS else "%r") for c in COLUMNS)
     + "\n"
 )
-
-
-def header_lines(origin: str = "", config_text: str = "") -> list[str]:
-    """The telemetry header: format version, units, string values, the config."""
-    lines = [
-        FORMAT_VERSION,
-        "units: SI (t, source_age, input_age [s]; f_* [m/s^2]; omega_* [rad/s]; roll pitch yaw "
-        "pose_roll pose_pitch pose_yaw [rad]; pose_x pose_y pose_z cmd_l* fb_l* [m]; "
-        "compute_us [us]; cue_gain [0-1]; input_rejected [count, cumulative]); nan = none yet",
-        "strings: phase " + "|".join(PHASES) + "; rig_state " + NO_FEEDBACK + " (no feedback "
-        "yet)|"
-        + "|".join(s.name for s in StatusState)
-        + "; input_mode "
-        + "|".join(INPUT_MODES)
-        + "; gate (reasons joined by +) and refusal: '' = none",
-    ]
-    if origin or config_text:
-        lines.append(f"config {origin}:")
-        lines += [f"  {ln}" for ln in config_text.splitlines()]
-    return lines
 
 
 class _Sink(Protocol):
@@ -143,23 +120,6 @@ class _Sink(Protocol):
     def close(self, rows: int) -> None: ...
 
 
-def _config_error(key: str, path: Path, what: str) -> ConfigError:
-    return ConfigError(f"telemetry.{key}: {what} ({path})")
-
-
-def _import_pyarrow() -> Any:
-    try:
-        import pyarrow as pa
-        import pyarrow.ipc
-        import pyarrow.parquet
-    except ImportError:
-        raise ConfigError(
-            "telemetry.format = 'parquet' needs pyarrow, which is not installed: "
-            "pip install 'seacue[parquet]' (or use format = 'csv')"
-        ) from None
-    return pa
-
-
 class _CsvSink:
     """CSV: each row is formatted when it is added (one C-level ``%`` per tick, a steady cost
     instead of a burst at the write); a write is one ``write`` of the joined lines."""
@@ -168,7 +128,7 @@ class _CsvSink:
         try:
             self.fh = open(path, "w", encoding="utf-8", newline="")
         except OSError as exc:
-            raise _config_error("file", path, f"cannot write the telemetry file: {exc}") from None
+            raise config_error("file", path, f"cannot write the telemetry file: {exc}") from None
         self.fh.write("".join(f"# {ln}\n" for ln in header) + ",".join(COLUMNS) + "\n")
         self.fh.flush()
         self._lines: list[str] = []
@@ -213,7 +173,7 @@ def _csv_line(row: Sequence[Any]) -> str:
     for name, v in zip(COLUMNS, row, strict=True):
         if name in STRING_COLUMNS:
             cells.append(str(v).translate(_UNSAFE))
-        elif name in _INT_COLUMNS:
+        elif name in INT_COLUMNS:
             try:
                 cells.append(str(int(v)))
             except (TypeError, ValueError, OverflowError):
@@ -226,45 +186,28 @@ def _csv_line(row: Sequence[Any]) -> str:
     return ",".join(cells) + "\n"
 
 
-def _arrow_schema(pa: Any, header: Sequence[str]) -> Any:
-    fields = []
-    for c in COLUMNS:
-        if c in STRING_COLUMNS:
-            t = pa.string()
-        elif c in _INT_COLUMNS:
-            t = pa.int64()
-        else:
-            t = pa.float64()
-        fields.append(pa.field(c, t))
-    return pa.schema(fields, metadata={b"seacue": "\n".join(header).encode()})
-
-
-def _staging(path: Path) -> Path:
-    return path.with_name(path.name + ".arrows")
-
-
 class _ArrowSink:
     """Arrow IPC stream to ``FILE.arrows``, converted to Parquet ``FILE`` at close."""
 
     def __init__(self, path: Path, header: Sequence[str]) -> None:
-        self.pa = pa = _import_pyarrow()
+        self.pa = pa = import_pyarrow()
         self.path = path
-        self.staging = _staging(path)
-        if _stream_rows(self.staging) > 0:
-            raise _config_error(
+        self.staging = staging_path(path)
+        if stream_rows(self.staging) > 0:
+            raise config_error(
                 "file",
                 self.staging,
                 "holds the rows of an earlier run that did not finish: convert it with "
                 f"`python -m seacue.service.recover {path}` or delete it",
             )
         if path.is_dir():
-            raise _config_error("file", path, "is a directory")
-        self.schema = _arrow_schema(pa, header)
+            raise config_error("file", path, "is a directory")
+        self.schema = arrow_schema(pa, header)
         self._types = [f.type for f in self.schema]
         try:
             self.fh = pa.OSFile(str(self.staging), "wb")
         except OSError as exc:
-            raise _config_error("file", path, f"cannot write the telemetry file: {exc}") from None
+            raise config_error("file", path, f"cannot write the telemetry file: {exc}") from None
         self.writer = pa.ipc.new_stream(self.fh, self.schema)
         self.fh.flush()
         self._pending: list[tuple[Any, ...]] = []
@@ -333,7 +276,7 @@ def _coerce(row: Sequence[Any]) -> tuple[Any, ...]:
     for name, v in zip(COLUMNS, row, strict=True):
         if name in STRING_COLUMNS:
             out.append(str(v))
-        elif name in _INT_COLUMNS:
+        elif name in INT_COLUMNS:
             try:
                 out.append(int(v))
             except (TypeError, ValueError, OverflowError):
@@ -598,298 +541,14 @@ def check_telemetry(settings: Any) -> None:
     if not settings.file:
         return
     if settings.format == "parquet":
-        _import_pyarrow()
+        import_pyarrow()
     elif settings.format != "csv":
         raise ConfigError(f"telemetry.format: {settings.format!r} is not one of csv, parquet")
     p = Path(settings.file)
     d = p.parent if str(p.parent) else Path(".")
     if p.is_dir():
-        raise _config_error("file", p, "is a directory")
+        raise config_error("file", p, "is a directory")
     if not d.is_dir():
-        raise _config_error("file", p, f"directory {d} does not exist")
+        raise config_error("file", p, f"directory {d} does not exist")
     if not os.access(d, os.W_OK | os.X_OK) or (p.exists() and not os.access(p, os.W_OK)):
-        raise _config_error("file", p, "not writable")
-
-
-# -- reading ---------------------------------------------------------------------------------
-
-
-def _stream_rows(path: Path) -> int:
-    """Rows in an Arrow IPC stream file (0 if it is missing or has no complete batch)."""
-    if not path.exists():
-        return 0
-    try:
-        import pyarrow as pa
-    except ImportError:
-        return 1 if path.stat().st_size > 0 else 0  # cannot look: assume it holds rows
-    n = 0
-    try:
-        with pa.OSFile(str(path), "rb") as fh:
-            reader = pa.ipc.open_stream(fh)
-            for batch in reader:
-                n += batch.num_rows
-    except (pa.ArrowException, OSError):
-        pass
-    return n
-
-
-def _read_stream(path: Path) -> tuple[list[str], dict[str, NDArray[Any]]]:
-    import pyarrow as pa
-
-    batches = []
-    with pa.OSFile(str(path), "rb") as fh:
-        try:
-            reader = pa.ipc.open_stream(fh)
-        except pa.ArrowException as exc:
-            raise SeacueError(f"{path}: not a telemetry stream: {exc}") from None
-        schema = reader.schema
-        try:
-            for b in reader:
-                batches.append(b)
-        except (pa.ArrowException, OSError):
-            log.warning("%s: the last batch is incomplete (the run was cut): skipped", path)
-    table = pa.Table.from_batches(batches, schema=schema)
-    return _meta_header(schema), _table_columns(table)
-
-
-def _meta_header(schema: Any) -> list[str]:
-    meta = schema.metadata or {}
-    return meta.get(b"seacue", b"").decode().splitlines()
-
-
-def _table_columns(table: Any) -> dict[str, NDArray[Any]]:
-    out: dict[str, NDArray[Any]] = {}
-    for name in table.column_names:
-        col = table.column(name)
-        if name in STRING_COLUMNS:
-            out[name] = np.array(col.to_pylist(), dtype=object)
-        else:
-            out[name] = col.to_numpy()
-    return out
-
-
-def _read_csv(path: Path) -> tuple[list[str], dict[str, NDArray[Any]]]:
-    with open(path, encoding="utf-8", newline="") as fh:
-        text = fh.read()
-    lines = text.split("\n")
-    if lines and lines[-1] == "":
-        lines.pop()
-    elif lines:  # the last line has no newline: cut by a kill during the write
-        log.warning("%s: the last line is incomplete (the run was cut): skipped", path)
-        lines.pop()
-    header: list[str] = []
-    k = 0
-    while k < len(lines) and lines[k].startswith("#"):
-        header.append(lines[k][2:] if lines[k].startswith("# ") else lines[k][1:])
-        k += 1
-    if k == len(lines):
-        raise SeacueError(f"{path}: no column row found")
-    names = lines[k].split(",")
-    rows = [ln.split(",") for ln in lines[k + 1 :] if ln and not ln.startswith("#")]
-    for i, r in enumerate(rows):
-        if len(r) != len(names):
-            raise SeacueError(
-                f"{path}: a row has {len(r)} values, not {len(names)} (data row {i + 1})"
-            )
-    cols = list(zip(*rows, strict=True)) if rows else [()] * len(names)
-    out: dict[str, NDArray[Any]] = {}
-    for name, c in zip(names, cols, strict=True):
-        try:
-            if name in STRING_COLUMNS:
-                out[name] = np.array(c, dtype=object)
-            elif name in _INT_COLUMNS:
-                out[name] = np.array([int(v) for v in c], dtype=np.int64)
-            else:
-                out[name] = np.array([float(v) for v in c], dtype=np.float64)
-        except ValueError as exc:
-            raise SeacueError(f"{path}, column {name!r}: {exc}") from None
-    return header, out
-
-
-def _read(path: str | Path) -> tuple[list[str], dict[str, NDArray[Any]]]:
-    p = Path(path)
-    if not p.exists() and _staging(p).exists():
-        p = _staging(p)  # a Parquet run that was cut: its stream
-    if not p.exists():
-        raise SeacueError(f"{p}: no such telemetry file")
-    with open(p, "rb") as fh:
-        magic = fh.read(8)
-    if magic[:4] == b"PAR1":
-        try:
-            import pyarrow.parquet as pq
-        except ImportError:
-            raise SeacueError(f"{p}: reading Parquet needs pyarrow") from None
-        pf = pq.ParquetFile(str(p))
-        return _meta_header(pf.schema_arrow), _table_columns(pf.read())
-    if magic[:4] in (b"\xff\xff\xff\xff",) or p.suffix == ".arrows":
-        return _read_stream(p)
-    return _read_csv(p)
-
-
-def read_telemetry(path: str | Path) -> dict[str, NDArray[Any]]:
-    """The columns of a telemetry file (CSV, Parquet, or the Arrow stream of a cut Parquet
-    run): float64 arrays, ``input_rejected`` int64, the string columns object arrays.
-
-    Raises
-    ------
-    SeacueError
-        If the file is missing or malformed (naming it).
-    """
-    return _read(path)[1]
-
-
-def read_telemetry_header(path: str | Path) -> list[str]:
-    """The header lines of a telemetry file (without ``#``)."""
-    return _read(path)[0]
-
-
-def recover_parquet(path: str | Path) -> int:
-    """Convert ``FILE.arrows`` (the Arrow stream of a Parquet run) to the Parquet ``FILE``,
-    batch by batch, and remove the stream. Returns the number of rows."""
-    pa = _import_pyarrow()
-    import pyarrow.parquet as pq
-
-    p = Path(path)
-    src = _staging(p)
-    tmp = p.with_name(p.name + ".tmp")
-    n = 0
-    if not src.exists():
-        raise SeacueError(f"{src}: no such file (nothing to recover)")
-    with pa.OSFile(str(src), "rb") as fh:
-        try:
-            reader = pa.ipc.open_stream(fh)
-        except pa.ArrowException as exc:
-            raise SeacueError(f"{src}: no telemetry stream to recover: {exc}") from None
-        pending: list[Any] = []
-        size = 0
-        with pq.ParquetWriter(str(tmp), reader.schema) as out:
-            try:
-                for b in reader:
-                    pending.append(b)
-                    size += b.num_rows
-                    if size >= PARQUET_ROW_GROUP:
-                        out.write_table(pa.Table.from_batches(pending, schema=reader.schema))
-                        n += size
-                        pending, size = [], 0
-            except (pa.ArrowException, OSError):
-                log.warning("%s: the last batch is incomplete (the run was cut): skipped", src)
-            if pending or n == 0:
-                out.write_table(pa.Table.from_batches(pending, schema=reader.schema))
-                n += size
-    os.replace(tmp, p)
-    src.unlink()
-    return n
-
-
-# -- plotting --------------------------------------------------------------------------------
-
-#: Colours of the phases shaded behind the cue gain.
-_PHASE_COLORS = {
-    "connecting": "0.85",
-    "ready": "0.75",
-    "engaging": "tab:olive",
-    "soft_start": "tab:green",
-    "park_fade": "tab:purple",
-    "parking": "tab:brown",
-    "parked": "0.6",
-    "fault": "tab:red",
-}
-
-
-def _phase_spans(t: FloatArray, phase: NDArray[Any]) -> list[tuple[str, float, float]]:
-    spans: list[tuple[str, float, float]] = []
-    if t.size == 0:
-        return spans
-    start = 0
-    for k in range(1, t.size + 1):
-        if k == t.size or phase[k] != phase[start]:
-            end = t[k] if k < t.size else t[-1]
-            spans.append((str(phase[start]), float(t[start]), float(end)))
-            start = k
-    return spans
-
-
-def plot_telemetry(
-    columns: dict[str, NDArray[Any]],
-    stroke: tuple[float, float],
-    path: str | Path,
-    title: str = "seacue run",
-) -> Any:
-    """PNG of a run: ship and platform attitude [deg]; the cue gain [0-1] with the phases;
-    platform position [m]; commanded and measured actuator lengths against the stroke [m].
-
-    Returns the matplotlib Figure (closed: for inspection).
-
-    Raises
-    ------
-    SeacueError
-        If matplotlib is not installed (``pip install seacue[plot]``).
-    """
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:  # pragma: no cover - matplotlib is in the dev extra
-        raise SeacueError("plots need matplotlib: pip install 'seacue[plot]'") from None
-    t = np.asarray(columns["t"], dtype=float)
-    fig, axes = plt.subplots(
-        4,
-        1,
-        figsize=(13, 11),
-        sharex=True,
-        layout="constrained",
-        gridspec_kw={"height_ratios": [3, 1.4, 2, 3]},
-    )
-    fig.suptitle(f"{title}: telemetry over {t[-1] - t[0] if t.size else 0.0:.1f} s")
-    outside = {"loc": "upper left", "bbox_to_anchor": (1.005, 1.0), "fontsize": "small"}
-    ax = axes[0]
-    for name, color in (("roll", "tab:blue"), ("pitch", "tab:orange")):
-        ax.plot(t, np.degrees(columns[name]), color=color, label=f"ship {name}")
-        ax.plot(
-            t, np.degrees(columns[f"pose_{name}"]), color=color, ls="--", label=f"platform {name}"
-        )
-    ax.set_ylabel("angle [deg]")
-    ax.set_title("Ship attitude (solid) and platform attitude (dashed)")
-    ax.legend(**outside)
-    ax = axes[1]
-    phase = columns.get("phase")
-    if phase is not None and phase.dtype == object:
-        seen: set[str] = set()
-        for name, a, b in _phase_spans(t, phase):
-            if name == "running" or name not in _PHASE_COLORS:
-                continue
-            ax.axvspan(
-                a,
-                b,
-                color=_PHASE_COLORS[name],
-                alpha=0.3,
-                lw=0,
-                label=None if name in seen else f"phase {name}",
-            )
-            seen.add(name)
-    ax.plot(t, columns["cue_gain"], color="k", lw=1.2, label="cue gain")
-    ax.set_ylim(-0.05, 1.1)
-    ax.set_ylabel("cue gain [0-1]")
-    ax.set_title("Cue gain (1 = full cue, 0 = neutral); shaded: the phases other than running")
-    ax.legend(**outside)
-    ax = axes[2]
-    for name in ("pose_x", "pose_y", "pose_z"):
-        ax.plot(t, columns[name], label=name.replace("pose_", "platform "))
-    ax.set_ylabel("position [m]")
-    ax.set_title("Platform position (limited pose)")
-    ax.legend(**outside)
-    ax = axes[3]
-    for i in range(1, 7):
-        line = ax.plot(t, columns[f"cmd_l{i}"], lw=1.0, label=f"l{i} commanded")[0]
-        ax.plot(t, columns[f"fb_l{i}"], lw=1.0, ls=":", color=line.get_color())
-    ax.plot([], [], color="0.3", ls=":", lw=1.0, label="measured (same colour)")
-    for k, v in enumerate(stroke):
-        ax.axhline(v, color="k", lw=1.5, label="stroke limits" if k == 0 else None)
-    ax.set_ylabel("actuator length [m]")
-    ax.set_xlabel("time [s]")
-    ax.set_title("Commanded (solid) and measured (dotted) actuator lengths")
-    ax.legend(**outside)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return fig
+        raise config_error("file", p, "not writable")
