@@ -79,6 +79,7 @@ def run_demo(
         runner.write_telemetry()  # (closed by the run already; idempotent)
         png = out / "telemetry.png"
         title = f"seacue demo ({duration_s:g} s at {rate_hz:g} Hz, mock rig)"
-        plot_telemetry(read_telemetry(telemetry), cfg.geometry.stroke, png, title)  # type: ignore[arg-type]
-        summary["files"] = [str(telemetry), str(png)]
+        csv = out / "telemetry.csv"  # (the telemetry file of the config)
+        plot_telemetry(read_telemetry(csv), cfg.geometry.stroke, png, title)
+        summary["files"] = [str(csv), str(png)]
     return summary

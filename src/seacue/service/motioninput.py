@@ -43,6 +43,7 @@ import json
 import math
 import struct
 from collections import Counter
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -87,9 +88,12 @@ JSON_MAX_DIGITS = 20
 JSON_T_MAX_S = 1e12
 
 
-def reason_of(exc: BaseException) -> str:
-    """The reason word of a :class:`ProtocolError` (its message up to the first ``:``)."""
-    return str(exc).split(":", 1)[0]
+def reason_of(why: BaseException | str) -> str:
+    """The reason word of a rejection: a :class:`ProtocolError`'s ``reason``, or the start
+    of a message up to its first ``:`` (the plausibility check's messages)."""
+    if isinstance(why, ProtocolError):
+        return why.reason
+    return str(why).split(":", 1)[0]
 
 
 @dataclass(frozen=True)
@@ -109,13 +113,18 @@ class MotionMessage:
 
 
 def encode_motion(
-    seq: int, t_us: int, f: object, omega: object, euler: object, key: bytes | None = None
+    seq: int,
+    t_us: int,
+    f: Iterable[float],
+    omega: Iterable[float],
+    euler: Iterable[float],
+    key: bytes | None = None,
 ) -> bytes:
     """The binary datagram: v1 (56 bytes, CRC-32), or with ``key`` v2 (68 bytes, HMAC).
 
     Raises :class:`ProtocolError` on non-finite values.
     """
-    vals = [float(v) for part in (f, omega, euler) for v in part]  # type: ignore[attr-defined]
+    vals = [float(v) for part in (f, omega, euler) for v in part]
     if len(vals) != 9 or not all(math.isfinite(v) and abs(v) < 3e38 for v in vals):
         raise ProtocolError(f"motion values must be nine finite float32 numbers, got {vals}")
     magic = MOTION_MAGIC if key is None else MOTION_MAGIC_V2
@@ -144,13 +153,17 @@ def decode_motion(data: bytes, key: bytes | None = None) -> MotionMessage:
 
 
 def encode_json_motion(
-    f: object, omega: object, euler: object, seq: int | None = None, t: float | None = None
+    f: Iterable[float],
+    omega: Iterable[float],
+    euler: Iterable[float],
+    seq: int | None = None,
+    t: float | None = None,
 ) -> bytes:
     """One JSON line (for tests and for senders in Python)."""
     obj: dict[str, object] = {
-        "f": [float(v) for v in f],  # type: ignore[attr-defined]
-        "omega": [float(v) for v in omega],  # type: ignore[attr-defined]
-        "euler": [float(v) for v in euler],  # type: ignore[attr-defined]
+        "f": [float(v) for v in f],
+        "omega": [float(v) for v in omega],
+        "euler": [float(v) for v in euler],
     }
     if seq is not None:
         obj["seq"] = int(seq)
@@ -363,10 +376,10 @@ class MotionInputReceiver:
                 return None
         if msg.seq is not None:
             self._last_seq = msg.seq
-        if msg.t_us is not None:
+        if t_s is not None:  # (msg.t_us is not None)
             self._last_t_us = msg.t_us
             if now is not None:
-                self._offset = now - t_s  # type: ignore[operator]
+                self._offset = now - t_s
         if now is not None:
             self.last_accept = now
         self.accepted += 1

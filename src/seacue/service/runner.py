@@ -322,15 +322,16 @@ class ServiceRunner:
     def _cue(self, now: float, mono: float) -> FloatArray:
         """The cue pose (washout times the cue gain) before limits."""
         inp = self.input
+        stop = self.stop
         return self.cue_shaper.step(
             self.washout,
             now,
             inp.sample,
             inp.age(now, mono),
-            finished=self.source.finished,
-            running=self.session.phase is Phase.RUNNING,
-            stopping=self.stop.reason is not None,
-            failed=self.stop.failure is not None,
+            inp.source.finished,
+            self.session.phase is Phase.RUNNING,
+            stop.reason is not None,
+            stop.failure is not None,
         )
 
     def _limit(self, pose: FloatArray) -> Setpoint:

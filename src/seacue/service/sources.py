@@ -95,6 +95,7 @@ class MotionSource(Protocol):
 class _Status:
     """The status face shared by the sources (age, health, counts, warnings)."""
 
+    name: str
     mode = "hold"
     stale_s = 0.25
 
@@ -123,7 +124,7 @@ class _Status:
     def _warn(self, reason: str, message: str) -> None:
         if reason not in self._warned:
             self._warned.add(reason)
-            log.warning("%s input rejected (%s): %s", self.name, reason, message)  # type: ignore[attr-defined]
+            log.warning("%s input rejected (%s): %s", self.name, reason, message)
 
     def _status_stats(self) -> dict[str, Any]:
         return {"mode": self.mode, "accepted": self.accepted, "rejected": dict(self.rejected)}
@@ -280,7 +281,7 @@ class UdpSource(_Status):
         self.read_time_max_s = 0.0
 
     @property
-    def accepted(self) -> int:  # type: ignore[override]
+    def accepted(self) -> int:
         return self.receiver.accepted
 
     @accepted.setter
@@ -530,7 +531,7 @@ def load_replay(settings: Any, rate_hz: float) -> VehicleMotion:
             f"source.replay.mounting: {path} is an IMU log ({log_.format}); say how the sensor "
             'sits in the vehicle, e.g. mounting = "FLU" (see docs/imu.md)'
         )
-    return to_vehicle_motion(  # type: ignore[return-value]
+    return to_vehicle_motion(  # type: ignore[return-value]  # its type depends on a flag
         log_,
         mounting=settings.mounting,
         rate_hz=rate_hz,
@@ -549,7 +550,8 @@ def make_source(settings: Any, dt: float) -> MotionSource:
             scenario = scenario_preset("seaway")
         return ShipSource(scenario, dt, settings)
     if settings.kind == "udp":
-        return UdpSource(*settings.listen, settings=settings)
+        host, port = settings.listen
+        return UdpSource(host, port, settings=settings)
     if settings.kind == "replay":
         return ReplaySource(
             load_replay(settings, 1.0 / dt),
