@@ -33,13 +33,13 @@ Steps 3 and 4 run compiled where a C compiler is available: the washout step
 (:mod:`seacue.platform.limitfast`), the same formulas as the Python blocks (tests compare
 them); the pose limiter, resets and anything non-finite take the Python path.
 
-Each piece has its own module: the cue gain and the washout (:mod:`seacue.service.cue`), the
-feedback and the source's sample (:mod:`seacue.service.inputs`), stopping and parking
-(:mod:`seacue.service.stopping`), the counters, the status line and the summary
+Each piece has its own module: the cue gain (:mod:`seacue.service.cue`), the feedback and the
+source's sample (:mod:`seacue.service.inputs`), stopping and parking
+(:mod:`seacue.service.stopping`), counters, status line and summary
 (:mod:`seacue.service.runstats`, :mod:`seacue.service.report`), the codec of the configured
 protocol (:mod:`seacue.service.codecs`) and the timing (:mod:`seacue.service.scheduler`).
-The runner holds them together and owns its transport: used as a context manager
-(``with ServiceRunner(cfg) as runner: runner.run()``) it closes the link on the way out.
+The runner holds them together and owns its transport: ``with ServiceRunner(cfg) as runner:
+runner.run()`` closes the link on the way out.
 """
 
 from __future__ import annotations
@@ -74,7 +74,12 @@ from seacue.service.iothread import ThreadedSender
 from seacue.service.runstats import RunStats, format_counts
 from seacue.service.scheduler import FixedRateScheduler, apply_realtime
 from seacue.service.sources import MotionSource, make_source
-from seacue.service.stopping import ExitCode, StopControl
+from seacue.service.stopping import (
+    ExitCode,
+    StopControl,
+    install_stop_signals,
+    restore_signals,
+)
 from seacue.service.telemetry import open_telemetry
 
 __all__ = ["ExitCode", "ServiceRunner", "make_codec"]
@@ -89,8 +94,9 @@ RIG_LAG_S = 0.05
 class ServiceRunner:
     """Runs the service for one configuration.
 
-    A context manager: the transport (the configured link, or the one given) is the runner's
-    and is closed when the ``with`` block ends, however it ends (:meth:`close`).
+    A context manager: the transport (the configured link, or the one given, once the runner
+    is built) is the runner's and is closed when the ``with`` block ends, however it ends
+    (:meth:`close`); a construction that fails closes what it had opened.
 
     Parameters
     ----------
@@ -99,7 +105,7 @@ class ServiceRunner:
     source : MotionSource, optional
         Overrides the configured source (tests, demo).
     transport : RigTransport, optional
-        Overrides the configured link; the runner closes it in :meth:`close`.
+        Overrides the configured link (closed by :meth:`close`).
     status : callable, optional
         Receives the status line every ``status_interval_s``.
     keys : callable, optional
@@ -186,7 +192,6 @@ class ServiceRunner:
         # link, and so before anything is sent; raises ConfigError naming telemetry.file /
         # telemetry.format.
         self.telemetry = open_telemetry(cfg)
-        self.transport: Any = None
         self._closed = False
         try:
             if cue is not None and source is None:
@@ -198,7 +203,7 @@ class ServiceRunner:
             if transport is None:
                 link = open_transport(cfg.link.url)
                 transport = ThreadedSender(link) if cfg.send_thread else link
-            self.transport = transport
+            self.transport: RigTransport = transport
         except BaseException:
             self.close()  # what was opened so far (the telemetry file)
             raise
@@ -222,7 +227,6 @@ class ServiceRunner:
         self._down = self._home - self._lo
         self._neutral = Setpoint.neutral(g)
         self._last_safe = self._neutral
-        self._signals: dict[int, Any] = {}
         self._now = 0.0
         self.sent = 0
         self._use = 0.0
@@ -255,8 +259,9 @@ class ServiceRunner:
                 self._source_open = False
                 self.input.source.close()
         finally:
-            if self.transport is not None:
-                self.transport.close()
+            transport = getattr(self, "transport", None)  # (None if __init__ failed first)
+            if transport is not None:
+                transport.close()
 
     # -- views --------------------------------------------------------------------------------
 
@@ -491,17 +496,6 @@ class ServiceRunner:
 
     # -- the run ------------------------------------------------------------------------------
 
-    def _install_signals(self) -> None:
-        try:
-            for s in (signal.SIGINT, signal.SIGTERM):
-                self._signals[s] = signal.signal(s, self._on_signal)
-        except ValueError:  # not the main thread: the caller handles stopping
-            self._signals = {}
-
-    def _restore_signals(self) -> None:
-        for s, h in self._signals.items():
-            signal.signal(s, h)
-
     def _parked(self) -> bool:
         return self.stop.parked(
             self.session.phase, self.feedback, self._now, self.codec.has_feedback
@@ -521,7 +515,7 @@ class ServiceRunner:
         stop = self.stop
         self.scheduling = apply_realtime(cfg.cpu, cfg.realtime_priority)
         sched = self.scheduler
-        self._install_signals()
+        saved = install_stop_signals(self._on_signal)
         if cfg.engage.auto_engage:
             self.session.request_engage()
         t0 = sched.start()
@@ -563,7 +557,7 @@ class ServiceRunner:
             try:
                 self.close_telemetry()  # before the signal handlers go: a Ctrl-C cannot cut it
             finally:
-                self._restore_signals()
+                restore_signals(saved)
                 self._source_open = False
                 self.source.close()
         if stop.exit_code == ExitCode.OK and report.all_input_rejected(self.source):

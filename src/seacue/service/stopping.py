@@ -6,21 +6,24 @@ fades the cue to neutral over ``park_fade_s``, then parks the rig and waits (bou
 session, which parks the rig; the service then stops unless an operator console is attached.
 After a fault with a silent rig, the run ends once the rig has been silent for three feedback
 timeouts after PARK went out. :class:`StopControl` keeps that state; the loop
-(:meth:`~seacue.service.runner.ServiceRunner.run`) asks it each tick.
+(:meth:`~seacue.service.runner.ServiceRunner.run`) asks it each tick, with SIGINT and SIGTERM
+routed to its stop request for the run (:func:`install_stop_signals`).
 """
 
 from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Callable
+import signal
+from collections.abc import Callable, Mapping
+from typing import Any
 
 from seacue.link.codec import Phase, StatusState
 from seacue.service.config import ServiceConfig
 from seacue.service.inputs import RigFeedback
 from seacue.service.runstats import RunStats
 
-__all__ = ["ExitCode", "StopControl"]
+__all__ = ["ExitCode", "StopControl", "install_stop_signals", "restore_signals"]
 
 log = logging.getLogger(__name__)
 
@@ -168,3 +171,21 @@ class StopControl:
                     self.exit_code = ExitCode.NOT_PARKED
                 return True
         return False
+
+
+def install_stop_signals(handler: Callable[[int, Any], None]) -> dict[int, Any]:
+    """Route SIGINT and SIGTERM to ``handler``; returns the handlers they had, for
+    :func:`restore_signals` (none off the main thread, where the caller handles stopping)."""
+    saved: dict[int, Any] = {}
+    try:
+        for s in (signal.SIGINT, signal.SIGTERM):
+            saved[s] = signal.signal(s, handler)
+    except ValueError:  # not the main thread: the caller handles stopping
+        return {}
+    return saved
+
+
+def restore_signals(saved: Mapping[int, Any]) -> None:
+    """Put back the handlers :func:`install_stop_signals` replaced."""
+    for s, h in saved.items():
+        signal.signal(s, h)
