@@ -38,7 +38,7 @@ class RunView(Protocol):
     codec: RigCodec
     stats: RunStats
     feedback: RigFeedback
-    input: SourceInput
+    source_input: SourceInput
     cue_shaper: CueShaper
     stop: StopControl
     telemetry: TelemetryWriter | None
@@ -90,8 +90,8 @@ def status_line(run: RunView, now: float) -> str:
     source = run.source
     health = getattr(source, "health", None)
     state = health(mono) if health is not None else None
-    age = run.input.age(now, mono)
-    if run.input.sample is None and state in (None, "ok"):
+    age = run.source_input.age(now, mono)
+    if run.source_input.sample is None and state in (None, "ok"):
         state = "no data yet"
     if state is None:
         state = "ok" if age <= cfg.source.stale_s else "silent"
@@ -181,7 +181,7 @@ def record(run: RunView, now: float, sp: Setpoint) -> None:
         return
     st = run.feedback.last
     sched = run.scheduler
-    inp = run.input
+    inp = run.source_input
     age = now - inp.sample_t
     age = age if age < math.inf else math.nan
     input_age = inp.age(now, sched.t0 + now)

@@ -196,7 +196,7 @@ class ServiceRunner:
         try:
             if cue is not None and source is None:
                 raise ConfigError("a cue function needs its source (seacue.service.jog.JogSource)")
-            self.input = SourceInput(
+            self.source_input = SourceInput(
                 source if source is not None else make_source(cfg.source, cfg.dt)
             )
             self._source_open = True
@@ -257,7 +257,7 @@ class ServiceRunner:
             self.close_telemetry()
             if getattr(self, "_source_open", False):
                 self._source_open = False
-                self.input.source.close()
+                self.source_input.source.close()
         finally:
             transport = getattr(self, "transport", None)  # (None if __init__ failed first)
             if transport is not None:
@@ -268,7 +268,7 @@ class ServiceRunner:
     @property
     def source(self) -> MotionSource:
         """The motion source."""
-        return self.input.source
+        return self.source_input.source
 
     @property
     def cue_gain(self) -> float:
@@ -322,11 +322,11 @@ class ServiceRunner:
 
     def _read_inputs(self, now: float, mono: float) -> None:
         self.feedback.read(self.transport.receive(), self.codec, now, self.sent > 0)
-        self.input.read(now, mono)
+        self.source_input.read(now, mono)
 
     def _cue(self, now: float, mono: float) -> FloatArray:
         """The cue pose (washout times the cue gain) before limits."""
-        inp = self.input
+        inp = self.source_input
         stop = self.stop
         return self.cue_shaper.step(
             self.washout,
