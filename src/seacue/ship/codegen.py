@@ -137,6 +137,18 @@ def model_key(model: ShipModel, chunk: int, n_ships: int) -> str:
     )
 
 
+def _named(f: Any, name: str) -> Any:
+    """``f`` under the name ``name``: CasADi names a ``mapaccum`` over a count that it splits
+    into nested accumulations (100 = 10 x 10) after the inner function, and the compile cache
+    finds a library's functions by name."""
+    import casadi as ca
+
+    if f.name() == name:
+        return f
+    ins = [ca.MX.sym(f.name_in(i), f.sparsity_in(i)) for i in range(f.n_in())]
+    return ca.Function(name, ins, f.call(ins), f.name_in(), f.name_out())
+
+
 def build_functions(
     model: ShipModel, chunk: int = 600, n_ships: int = 0, parallel: str = "serial"
 ) -> ModelFunctions:
@@ -157,7 +169,7 @@ def build_functions(
     # reads).
     q = ca.vertcat(p, dt)  # SX: a stack of symbols is a valid Function input
     aug = ca.Function("seacue_step_aug", [x, q, u], [nxt, q])
-    acc = aug.mapaccum("seacue_chunk", chunk, [0, 1], [0, 1])
+    acc = _named(aug.mapaccum("seacue_chunk", chunk, [0, 1], [0, 1]), "seacue_chunk")
     lever = ca.SX.sym("lever", 3)
     outs = specific_force_at(model, x, u, p, lever)
     motion = ca.Function(
@@ -167,11 +179,13 @@ def build_functions(
         ["x", "u", "p", "lever"],
         ["y"],
     )
-    motion_map = motion.map("seacue_motion_map", "serial", chunk, [2, 3], [])
+    motion_map = _named(
+        motion.map("seacue_motion_map", "serial", chunk, [2, 3], []), "seacue_motion_map"
+    )
     batch = None
     if n_ships > 0:
         mapped = _map(aug, n_ships, parallel if n_ships > 1 else "serial")
-        batch = mapped.mapaccum("seacue_batch", chunk, [0, 1], [0, 1])
+        batch = _named(mapped.mapaccum("seacue_batch", chunk, [0, 1], [0, 1]), "seacue_batch")
     return ModelFunctions(
         step=step,
         chunk=acc,
