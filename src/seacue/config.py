@@ -33,6 +33,7 @@ __all__ = [
     "Spec",
     "check_fields",
     "check_keys",
+    "check_types",
     "from_table",
     "get_bool",
     "get_float",
@@ -168,6 +169,8 @@ class Spec:
         Length of a ``tuple[float, ...]`` field (a fixed-length annotation gives its own).
     broadcast : bool
         A single number fills a fixed-length tuple (``force_scale = 0.5``).
+    in_file : bool
+        False: the field is not a key of the TOML table (the reader's caller derives it).
     """
 
     unit: str = ""
@@ -179,6 +182,7 @@ class Spec:
     table: str | None = None
     n: int | None = None
     broadcast: bool = False
+    in_file: bool = True
 
 
 def spec(
@@ -191,6 +195,7 @@ def spec(
     table: str | None = None,
     n: int | None = None,
     broadcast: bool = False,
+    in_file: bool = True,
 ) -> dict[str, Spec]:
     """Field metadata: ``field(default=1.0, metadata=spec(unit="s", lo=0.0, hi=60.0))``.
 
@@ -198,7 +203,7 @@ def spec(
     object and :func:`read_table` on a TOML table.
     """
     ch = None if choices is None else tuple(choices)
-    return {SPEC_KEY: Spec(unit, lo, hi, ch, doc, key, table, n, broadcast)}
+    return {SPEC_KEY: Spec(unit, lo, hi, ch, doc, key, table, n, broadcast, in_file)}
 
 
 @dataclass(frozen=True)
@@ -213,6 +218,7 @@ class _Field:
 
 
 _FIELDS: dict[type, tuple[_Field, ...]] = {}
+_ANY = Spec()
 
 
 def _fields(cls: type) -> tuple[_Field, ...]:
@@ -306,8 +312,8 @@ def _coerce(tp: Any, s: Spec, v: Any) -> Any:
 def _coerce_tuple(args: tuple[Any, ...], s: Spec, v: Any) -> tuple[Any, ...]:
     variadic = len(args) == 2 and args[1] is Ellipsis
     n = s.n if variadic else len(args)
-    elem = args[0]
-    if elem is str:
+    elems = (args[0],) * (n or 0) if variadic else args
+    if args[0] is str and variadic:
         if isinstance(v, str) or not isinstance(v, Iterable):
             raise _Bad("type", v, "a list of strings")
         items = tuple(v)
@@ -315,7 +321,9 @@ def _coerce_tuple(args: tuple[Any, ...], s: Spec, v: Any) -> tuple[Any, ...]:
             raise _Bad("type", v, "a list of strings")
         return items
     what = "a list of numbers" if n is None else f"a list of {n} numbers"
-    if s.broadcast and n is not None:
+    if not all(t in (float, int) for t in elems):
+        what = f"a list of ({', '.join(getattr(t, '__name__', str(t)) for t in elems)})"
+    elif s.broadcast and n is not None:
         what = f"a number or {n} numbers"
     if isinstance(v, numbers.Real) and not isinstance(v, bool) and s.broadcast and n:
         items = (v,) * n
@@ -325,10 +333,18 @@ def _coerce_tuple(args: tuple[Any, ...], s: Spec, v: Any) -> tuple[Any, ...]:
         items = tuple(v)
     if n is not None and len(items) != n:
         raise _Bad("length", len(items), str(n))
-    out = tuple(_as_number(x, elem is int, what) for x in items)
-    for i, x in enumerate(out):
-        _in_range(x, s, elem is int, i)
-    return out
+    out: list[Any] = []
+    for i, x in enumerate(items):
+        tp = elems[i] if elems else args[0]
+        if tp is str:
+            if not isinstance(x, str):
+                raise _Bad("type", v, what)
+            out.append(x)
+            continue
+        y = _as_number(x, tp is int, what)
+        _in_range(y, s, tp is int, i)
+        out.append(y)
+    return tuple(out)
 
 
 def _unit(s: Spec | None) -> str:
@@ -345,7 +361,9 @@ def _say_code(bad: _Bad, label: str, whole: Any) -> str:
         return f"{label} must be one of {bad.choices()}, got {bad.value!r}"
     s = bad.spec
     assert s is not None
-    if bad.integer:
+    if s.lo == -math.inf and s.hi == math.inf:
+        rng = "finite"
+    elif bad.integer:
         rng = f"an integer in {s.lo}..{s.hi}"
     elif s.hi == math.inf:
         rng = f">= {s.lo}"
@@ -369,6 +387,8 @@ def _say_file(bad: _Bad, name: str) -> str:
         return f"{at}: {bad.value!r} is not one of {bad.choices()}"
     s = bad.spec
     assert s is not None
+    if s.lo == -math.inf and s.hi == math.inf:
+        return f"{at}: expected a finite number, got {bad.value}"
     return f"{at}: {bad.value} is outside the allowed range [{s.lo}, {s.hi}]{_unit(s)}"
 
 
@@ -432,7 +452,7 @@ def read_table(
         type, length, value outside the range or not among the choices.
     """
     skipped = set(skip)
-    fs = _fields(cls)
+    fs = tuple(f for f in _fields(cls) if f.spec.in_file)
     subs = list(dict.fromkeys(f.spec.table for f in fs if f.spec.table))
     top = [f.key for f in fs if f.spec.table is None]
     check_keys(table, (*top, *subs, *extra), where)
@@ -456,11 +476,30 @@ def read_table(
     return kw
 
 
-def from_table(cls: type[T], table: Mapping[str, Any], where: str, **given: Any) -> T:
-    """``cls`` built from a TOML table (:func:`read_table`) and the ``given`` keyword
-    arguments; an error of the class's own checks (between fields) is prefixed with
-    ``where``."""
-    kw = read_table(cls, table, where, skip=given)
+def check_types(cls: type, table: Mapping[str, Any], where: str) -> None:
+    """Check the values of a TOML table against the annotated types of dataclass ``cls``'s
+    fields (no ranges; keys that are not fields are left to the class): ``where.key: expected
+    a list of numbers, got 'x'``."""
+    hints = typing.get_type_hints(cls)
+    for key, v in table.items():
+        if key in hints:
+            try:
+                _coerce(hints[key], _ANY, v)
+            except _Bad as bad:
+                raise ConfigError(_say_file(bad, f"{where}.{key}")) from None
+
+
+def from_table(
+    cls: type[T],
+    table: Mapping[str, Any],
+    where: str,
+    extra: Iterable[str] = (),
+    **given: Any,
+) -> T:
+    """``cls`` built from a TOML table (:func:`read_table`; ``extra`` are further valid keys
+    the caller has read) and the ``given`` keyword arguments; an error of the class's own
+    checks (between fields) is prefixed with ``where``."""
+    kw = read_table(cls, table, where, skip=given, extra=extra)
     try:
         return cls(**kw, **given)
     except ConfigError as exc:

@@ -16,13 +16,8 @@ from __future__ import annotations
 from typing import Any
 
 from seacue.config import check_keys
-from seacue.cueing.classical import (
-    FLIGHT_CLASSICAL,
-    SHIP_ATTITUDE,
-    SHIP_CLASSICAL,
-    ClassicalParams,
-    ClassicalWashout,
-)
+from seacue.cueing.classical import ClassicalWashout
+from seacue.cueing.params import FLIGHT_CLASSICAL, SHIP_ATTITUDE, SHIP_CLASSICAL, ClassicalParams
 from seacue.errors import ConfigError, SeacueError
 
 __all__ = ["CLASSICAL_PRESETS", "classical_params_from_table", "washout_from_table"]

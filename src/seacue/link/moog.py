@@ -54,14 +54,14 @@ import math
 import struct
 from collections import Counter
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from seacue.arrays import FloatArray
-from seacue.config import check_keys, get_float, get_floats
+from seacue.config import check_fields, from_table, get_floats, spec
 from seacue.errors import ConfigError, ProtocolError
 from seacue.link.codec import (
     PoseTracker,
@@ -318,31 +318,26 @@ class MoogConfig:
         memory, unverified; take the real ones from the MBC's documentation).
     """
 
-    mode: str = "dof"
-    heave_sign: float = 1.0
-    neutral: tuple[float, ...] = (0.0, 0.0, -0.2286, 0.0, 0.0, 0.0)
+    mode: str = field(default="dof", metadata=spec(choices=("dof", "length")))
+    heave_sign: float = field(default=1.0, metadata=spec("-", choices=(1.0, -1.0)))
+    neutral: tuple[float, ...] = field(
+        default=(0.0, 0.0, -0.2286, 0.0, 0.0, 0.0), metadata=spec("m or rad", -1.0, 1.0, n=6)
+    )
     envelope: tuple[tuple[float, float], ...] = DEFAULT_ENVELOPE
-    length_offset: float = 0.0
-    engage_word: str = "start"
-    max_linear_rate: float = 0.5
-    max_angular_rate: float = 0.7
+    length_offset: float = field(default=0.0, metadata=spec("m", -10.0, 10.0))
+    engage_word: str = field(
+        default="start", metadata=spec(key="engage", choices=("start", "engage"))
+    )
+    max_linear_rate: float = field(default=0.5, metadata=spec("m/s", 1e-3, 10.0))
+    max_angular_rate: float = field(default=0.7, metadata=spec("rad/s", 1e-3, 20.0))
 
     def __post_init__(self) -> None:
-        if self.mode not in ("dof", "length"):
-            raise ConfigError(f"moog.mode must be 'dof' or 'length', got {self.mode!r}")
-        if float(self.heave_sign) not in (1.0, -1.0):
-            raise ConfigError(f"moog.heave_sign must be +1 or -1, got {self.heave_sign}")
-        object.__setattr__(self, "heave_sign", float(self.heave_sign))
-        neutral = tuple(float(v) for v in self.neutral)
-        if len(neutral) != 6 or not all(math.isfinite(v) for v in neutral):
-            raise ConfigError(f"moog.neutral must be six finite numbers, got {self.neutral}")
-        object.__setattr__(self, "neutral", neutral)
+        check_fields(self, "moog")
+        neutral = self.neutral
         env = tuple((float(lo), float(hi)) for lo, hi in self.envelope)
         if len(env) != 6 or not all(lo <= 0.0 <= hi for lo, hi in env):
             raise ConfigError(f"moog.envelope must be six (lo <= 0 <= hi) pairs, got {env}")
         object.__setattr__(self, "envelope", env)
-        if self.engage_word not in ("start", "engage"):
-            raise ConfigError(f"moog.engage must be 'start' or 'engage', got {self.engage_word!r}")
         if self.engage_word == "start" and not (START_HEAVE_MIN <= neutral[2] <= 0.0):
             raise ConfigError(
                 f"moog.neutral heave must be in [{START_HEAVE_MIN}, 0] m for START, "
@@ -350,52 +345,19 @@ class MoogConfig:
             )
         if self.engage_word == "engage" and any(neutral):
             raise ConfigError("moog.neutral must be all zero for ENGAGE (use engage = 'start')")
-        object.__setattr__(self, "length_offset", float(self.length_offset))
-        for name in ("max_linear_rate", "max_angular_rate"):
-            v = float(getattr(self, name))
-            if not (math.isfinite(v) and v > 0.0):
-                raise ConfigError(f"moog.{name} must be > 0, got {v}")
-            object.__setattr__(self, name, v)
 
     @classmethod
     def from_dict(cls, table: dict[str, Any], where: str = "moog") -> MoogConfig:
         """From a TOML table: ``mode``, ``heave_sign``, ``neutral`` (6 numbers),
-        ``envelope_lo`` and ``envelope_hi`` (6 numbers each), ``length_offset``, ``engage``."""
-        keys = (
-            "mode",
-            "heave_sign",
-            "neutral",
-            "envelope_lo",
-            "envelope_hi",
-            "length_offset",
-            "engage",
-            "max_linear_rate",
-            "max_angular_rate",
-        )
-        check_keys(table, keys, where)
-        kw: dict[str, Any] = {}
-        if "mode" in table:
-            kw["mode"] = table["mode"]
-        if "engage" in table:
-            kw["engage_word"] = table["engage"]
-        if "heave_sign" in table:
-            kw["heave_sign"] = get_float(table, "heave_sign", where, -1.0, 1.0)
-        if "neutral" in table:
-            kw["neutral"] = tuple(get_floats(table, "neutral", where, 6, -1.0, 1.0))
+        ``envelope_lo`` and ``envelope_hi`` (6 numbers each), ``length_offset``, ``engage``,
+        ``max_linear_rate``, ``max_angular_rate`` (the fields' ranges,
+        :func:`seacue.config.from_table`)."""
+        env: dict[str, Any] = {}
         if "envelope_lo" in table or "envelope_hi" in table:
             lo = get_floats(table, "envelope_lo", where, 6, -2.0, 0.0)
             hi = get_floats(table, "envelope_hi", where, 6, 0.0, 2.0)
-            kw["envelope"] = tuple(zip(lo, hi, strict=True))
-        if "length_offset" in table:
-            kw["length_offset"] = get_float(table, "length_offset", where, -10.0, 10.0)
-        if "max_linear_rate" in table:
-            kw["max_linear_rate"] = get_float(table, "max_linear_rate", where, 1e-3, 10.0)
-        if "max_angular_rate" in table:
-            kw["max_angular_rate"] = get_float(table, "max_angular_rate", where, 1e-3, 20.0)
-        try:
-            return cls(**kw)
-        except ConfigError as exc:
-            raise ConfigError(f"{where}: {exc}") from None
+            env["envelope"] = tuple(zip(lo, hi, strict=True))
+        return from_table(cls, table, where, ("envelope_lo", "envelope_hi"), **env)
 
     # -- mapping --------------------------------------------------------------------------------
 

@@ -39,14 +39,14 @@ from __future__ import annotations
 import math
 import re
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from seacue.arrays import FloatArray
-from seacue.config import check_keys, get_float, get_floats
+from seacue.config import check_fields, from_table, spec
 from seacue.errors import ConfigError, ProtocolError
 from seacue.link.codec import RigStatus, Setpoint
 from seacue.platform.geometry import StewartGeometry
@@ -126,51 +126,33 @@ class TemplateConfig:
         Sent when the link opens and when it closes (same literal syntax, no axis tokens).
     """
 
-    format: str = "<255><255>F1<A1>2<A2>3<A3>4<A4>5<A5>6<A6>!"
-    bits: int = 16
-    binary: bool = True
-    value_range: tuple[float, float] | None = None
-    start: str = ""
-    stop: str = ""
+    format: str = field(default="<255><255>F1<A1>2<A2>3<A3>4<A4>5<A5>6<A6>!", metadata=spec())
+    bits: int = field(default=16, metadata=spec("", 1, 32))
+    binary: bool = field(default=True, metadata=spec(in_file=False))  # ``encoding`` in a file
+    value_range: tuple[float, float] | None = field(default=None, metadata=spec("m or rad"))
+    start: str = field(default="", metadata=spec())
+    stop: str = field(default="", metadata=spec())
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.bits, int) and 1 <= self.bits <= 32):
-            raise ConfigError(f"template bits must be an integer in 1..32, got {self.bits!r}")
-        if self.value_range is not None:
-            lo, hi = (float(v) for v in self.value_range)
-            if not (math.isfinite(lo) and math.isfinite(hi) and lo != hi):
-                raise ConfigError(
-                    f"template value_range must be two different finite numbers, got "
-                    f"{self.value_range}"
-                )
-            object.__setattr__(self, "value_range", (lo, hi))
+        check_fields(self, "template")
+        if self.value_range is not None and self.value_range[0] == self.value_range[1]:
+            raise ConfigError(
+                f"template value_range must be two different finite numbers, got {self.value_range}"
+            )
         TemplateFormat(self)  # validates the format strings
 
     @classmethod
     def from_dict(cls, table: dict[str, Any], where: str = "template") -> TemplateConfig:
         """From a TOML table with keys ``format``, ``bits``, ``encoding`` ("binary" or
         "decimal"), ``value_range`` ([lo, hi]), ``start``, ``stop``."""
-        check_keys(table, ("format", "bits", "encoding", "value_range", "start", "stop"), where)
         kw: dict[str, Any] = {}
-        for key in ("format", "start", "stop"):
-            if key in table:
-                if not isinstance(table[key], str):
-                    raise ConfigError(f"{where}.{key}: expected a string, got {table[key]!r}")
-                kw[key] = table[key]
-        if "bits" in table:
-            kw["bits"] = int(get_float(table, "bits", where, 1, 32))
         if "encoding" in table:
             if table["encoding"] not in ("binary", "decimal"):
                 raise ConfigError(
                     f"{where}.encoding: expected 'binary' or 'decimal', got {table['encoding']!r}"
                 )
             kw["binary"] = table["encoding"] == "binary"
-        if "value_range" in table:
-            kw["value_range"] = tuple(get_floats(table, "value_range", where, 2))
-        try:
-            return cls(**kw)
-        except ConfigError as exc:
-            raise ConfigError(f"{where}: {exc}") from None
+        return from_table(cls, table, where, ("encoding",), **kw)
 
 
 class TemplateFormat:

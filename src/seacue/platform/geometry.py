@@ -17,10 +17,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from seacue.arrays import FloatArray
-from seacue.config import check_keys, get_float, get_floats, load_toml
+from seacue.config import check_fields, get_floats, load_toml, read_table, spec
 from seacue.errors import ConfigError, KinematicsError
 
-__all__ = ["StewartGeometry", "joint_circle"]
+__all__ = ["RigTable", "StewartGeometry", "joint_circle"]
 
 
 def joint_circle(radius: float, angles_deg: ArrayLike) -> FloatArray:
@@ -162,65 +162,44 @@ class StewartGeometry:
         1.0625 m joint to joint), stroke 0.86-1.26 m (0.40 m), actuator speed 0.4 m/s and
         acceleration 4 m/s^2. The neutral lengths sit 0.20 m above the lower stops.
         """
-        return cls.from_radii(0.90, 0.60, 10.0, 12.0, 0.90, (0.86, 1.26))
+        return RigTable().geometry()
 
     @classmethod
     def from_dict(cls, table: dict[str, Any], where: str = "rig") -> StewartGeometry:
         """Build from a TOML table: explicit joints, or the radii parametrisation.
 
-        Keys: ``home_height`` [m], ``stroke`` = [l_min, l_max] [m], optional
-        ``max_velocity`` [m/s], ``max_acceleration`` [m/s^2], ``park_margin`` [m]; then either
-        ``base_joints`` and ``platform_joints`` (six [x, y, z] rows each, FRD [m]) or
+        Keys: those of :class:`RigTable` (``home_height`` [m], ``stroke`` = [l_min, l_max]
+        [m], ``max_velocity`` [m/s], ``max_acceleration`` [m/s^2], ``park_margin`` [m],
         ``base_radius``, ``platform_radius`` [m], ``base_half_angle_deg``,
-        ``platform_half_angle_deg`` [deg] (see :meth:`from_radii`). Missing keys take the
-        values of :meth:`default`.
+        ``platform_half_angle_deg`` [deg], see :meth:`from_radii`), or instead of the radii
+        ``base_joints`` and ``platform_joints`` (six [x, y, z] rows each, FRD [m]). Missing
+        keys take the values of :meth:`default`.
         """
         explicit = ("base_joints", "platform_joints")
-        radii = ("base_radius", "platform_radius", "base_half_angle_deg", "platform_half_angle_deg")
-        common = ("home_height", "stroke", "max_velocity", "max_acceleration", "park_margin")
-        check_keys(table, (*explicit, *radii, *common), where)
-        d = cls.default()
-        limits = {
-            "max_velocity": get_float(table, "max_velocity", where, 1e-3, 10.0, d.max_velocity),
-            "max_acceleration": get_float(
-                table, "max_acceleration", where, 1e-2, 100.0, d.max_acceleration
-            ),
-            "park_margin": get_float(table, "park_margin", where, 0.0, 1.0, d.park_margin),
-        }
-        height = get_float(table, "home_height", where, 1e-3, 10.0, d.home_height)
-        stroke = (
-            tuple(get_floats(table, "stroke", where, 2, 0.0, 20.0))
-            if "stroke" in table
-            else d.stroke
-        )
+        kw = read_table(RigTable, table, where, extra=explicit)
         try:
-            if any(k in table for k in explicit):
-                if any(k in table for k in radii):
-                    raise ConfigError(
-                        f"{where}: give either base_joints/platform_joints or the radii keys, "
-                        "not both"
-                    )
-                joints = []
-                for key in explicit:
-                    rows = table.get(key)
-                    if not isinstance(rows, list) or len(rows) != 6:
-                        raise ConfigError(f"{where}.{key}: expected six [x, y, z] rows")
-                    joints.append(
-                        [
-                            get_floats({"row": r}, "row", f"{where}.{key}[{i}]", 3, -20.0, 20.0)
-                            for i, r in enumerate(rows)
-                        ]
-                    )
-                return cls(joints[0], joints[1], height, stroke, **limits)  # type: ignore[arg-type]
-            return cls.from_radii(
-                get_float(table, "base_radius", where, 1e-3, 20.0, 0.90),
-                get_float(table, "platform_radius", where, 1e-3, 20.0, 0.60),
-                get_float(table, "base_half_angle_deg", where, 0.0, 59.0, 10.0),
-                get_float(table, "platform_half_angle_deg", where, 0.0, 59.0, 12.0),
-                height,
-                stroke,  # type: ignore[arg-type]
-                **limits,
-            )
+            rig = RigTable(**kw)
+        except ConfigError as exc:
+            raise ConfigError(f"{where}: {exc}") from None
+        try:
+            if not any(k in table for k in explicit):
+                return rig.geometry()
+            if any(k in kw for k in _RADII):
+                raise ConfigError(
+                    f"{where}: give either base_joints/platform_joints or the radii keys, not both"
+                )
+            joints = []
+            for key in explicit:
+                rows = table.get(key)
+                if not isinstance(rows, list) or len(rows) != 6:
+                    raise ConfigError(f"{where}.{key}: expected six [x, y, z] rows")
+                joints.append(
+                    [
+                        get_floats({"row": r}, "row", f"{where}.{key}[{i}]", 3, -20.0, 20.0)
+                        for i, r in enumerate(rows)
+                    ]
+                )
+            return cls(joints[0], joints[1], rig.home_height, rig.stroke, **rig.limits())
         except KinematicsError as exc:
             raise ConfigError(f"{where}: {exc}") from None
 
@@ -239,4 +218,54 @@ class StewartGeometry:
         lo, hi = self.stroke
         return bool(
             np.all(np.isfinite(arr)) and np.all(arr >= lo + margin) and np.all(arr <= hi - margin)
+        )
+
+
+_RADII = ("base_radius", "platform_radius", "base_half_angle_deg", "platform_half_angle_deg")
+
+
+def _limit(name: str) -> Any:
+    """The default of a limit of :class:`StewartGeometry` (written once, there)."""
+    return StewartGeometry.__dataclass_fields__[name].default
+
+
+@dataclass(frozen=True)
+class RigTable:
+    """The ``[rig]`` table of a TOML file in the radii parametrisation (its defaults are
+    seacue's default rig, :meth:`StewartGeometry.default`); see
+    :meth:`StewartGeometry.from_radii` and :meth:`StewartGeometry.from_dict`."""
+
+    base_radius: float = field(default=0.90, metadata=spec("m", 1e-3, 20.0))
+    platform_radius: float = field(default=0.60, metadata=spec("m", 1e-3, 20.0))
+    base_half_angle_deg: float = field(default=10.0, metadata=spec("deg", 0.0, 59.0))
+    platform_half_angle_deg: float = field(default=12.0, metadata=spec("deg", 0.0, 59.0))
+    home_height: float = field(default=0.90, metadata=spec("m", 1e-3, 10.0))
+    stroke: tuple[float, float] = field(default=(0.86, 1.26), metadata=spec("m", 0.0, 20.0))
+    max_velocity: float = field(default=_limit("max_velocity"), metadata=spec("m/s", 1e-3, 10.0))
+    max_acceleration: float = field(
+        default=_limit("max_acceleration"), metadata=spec("m/s^2", 1e-2, 100.0)
+    )
+    park_margin: float = field(default=_limit("park_margin"), metadata=spec("m", 0.0, 1.0))
+
+    def __post_init__(self) -> None:
+        check_fields(self, "rig")
+
+    def limits(self) -> dict[str, float]:
+        """The actuator limits as keyword arguments of :class:`StewartGeometry`."""
+        return {
+            "max_velocity": self.max_velocity,
+            "max_acceleration": self.max_acceleration,
+            "park_margin": self.park_margin,
+        }
+
+    def geometry(self) -> StewartGeometry:
+        """The rig (:meth:`StewartGeometry.from_radii`)."""
+        return StewartGeometry.from_radii(
+            self.base_radius,
+            self.platform_radius,
+            self.base_half_angle_deg,
+            self.platform_half_angle_deg,
+            self.home_height,
+            self.stroke,
+            **self.limits(),
         )

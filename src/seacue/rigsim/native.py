@@ -39,12 +39,12 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from seacue.arrays import FloatArray
-from seacue.errors import ConfigError
+from seacue.config import check_fields, spec
 from seacue.link.native import (
     Command,
     CommandReceiver,
@@ -85,27 +85,15 @@ class MockRigParams:
         Moog mode: time in POWER_UP before the MBC reaches IDLE [s].
     """
 
-    timeout_s: float = 0.2
-    ramp_speed: float = 0.1
-    servo_time_constant: float = 0.02
-    feedback_period_s: float = 0.02
-    substep_s: float = 0.001
-    power_up_s: float = 0.5
+    timeout_s: float = field(default=0.2, metadata=spec("s", 0.01, 60.0))
+    ramp_speed: float = field(default=0.1, metadata=spec("m/s", 1e-3, 10.0))
+    servo_time_constant: float = field(default=0.02, metadata=spec("s", 1e-4, 1.0))
+    feedback_period_s: float = field(default=0.02, metadata=spec("s", 1e-3, 0.05))
+    substep_s: float = field(default=0.001, metadata=spec("s", 1e-5, 0.01))
+    power_up_s: float = field(default=0.5, metadata=spec("s", 0.0, 60.0))
 
     def __post_init__(self) -> None:
-        checks = {
-            "timeout_s": (0.01, 60.0),
-            "ramp_speed": (1e-3, 10.0),
-            "servo_time_constant": (1e-4, 1.0),
-            "feedback_period_s": (1e-3, 0.05),
-            "substep_s": (1e-5, 0.01),
-            "power_up_s": (0.0, 60.0),
-        }
-        for name, (lo, hi) in checks.items():
-            v = float(getattr(self, name))
-            if not (lo <= v <= hi):
-                raise ConfigError(f"mock_rig.{name} must be in [{lo}, {hi}], got {v}")
-            object.__setattr__(self, name, v)
+        check_fields(self, "mock_rig")
 
 
 class ActuatorSim:

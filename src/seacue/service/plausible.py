@@ -7,7 +7,7 @@ times when they carry none). The reference stays the last accepted sample, so a 
 rejected samples cannot walk the reference away, and a good stream after a bad one is
 accepted again as soon as the allowed change (rate times elapsed time) covers the distance.
 
-Why the defaults of :class:`~seacue.service.config.PlausibleSettings` are safe for any ship:
+Why the defaults of :class:`PlausibleSettings` are safe for any ship:
 
 - ``f_max_mps2 = 30`` [m/s^2] per component, about 3 g: gravity alone is 9.81; ship motion
   criteria (NORDFORSK 1987) put vertical accelerations on a bridge at 0.15-0.3 g in heavy
@@ -28,12 +28,14 @@ two samples that arrive in one tick (no time stamps) are not compared over a nea
 from __future__ import annotations
 
 import math
-from typing import Any
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["MIN_RATE_DT_S", "PlausibilityCheck"]
+from seacue.config import check_fields, spec
+
+__all__ = ["MIN_RATE_DT_S", "PlausibilityCheck", "PlausibleSettings"]
 
 #: Shortest time over which a rate of change is computed [s] (the period of a 100 Hz sender).
 MIN_RATE_DT_S = 0.01
@@ -41,6 +43,37 @@ MIN_RATE_DT_S = 0.01
 _F = ("f_x", "f_y", "f_z")
 _W = ("omega_x", "omega_y", "omega_z")
 _E = ("roll", "pitch")
+
+
+@dataclass(frozen=True)
+class PlausibleSettings:
+    """Physical ranges that vehicle-motion input must lie in (``[source.plausible]``); a
+    sample outside any of them is rejected and counted (by reason) and never reaches the
+    washout. The module docstring says why each default is safe.
+
+    Parameters
+    ----------
+    f_max_mps2 : float
+        Largest magnitude of each specific-force component [m/s^2] (default 30, about 3 g).
+    omega_max_rad_s : float
+        Largest magnitude of each angular-velocity component [rad/s] (default 2).
+    roll_pitch_max_deg : float
+        Largest roll and pitch magnitude [deg] (default 60).
+    f_rate_max_mps3 : float
+        Largest change of a specific-force component between two accepted samples, per
+        second of their time stamps [m/s^3] (default 500).
+    omega_rate_max_rad_s2 : float
+        The same for the angular velocity [rad/s^2] (default 50).
+    """
+
+    f_max_mps2: float = field(default=30.0, metadata=spec("m/s^2", 10.0, 1000.0))
+    omega_max_rad_s: float = field(default=2.0, metadata=spec("rad/s", 0.01, 100.0))
+    roll_pitch_max_deg: float = field(default=60.0, metadata=spec("deg", 1.0, 90.0))
+    f_rate_max_mps3: float = field(default=500.0, metadata=spec("m/s^3", 1.0, 1e6))
+    omega_rate_max_rad_s2: float = field(default=50.0, metadata=spec("rad/s^2", 0.1, 1e5))
+
+    def __post_init__(self) -> None:
+        check_fields(self, "source.plausible")
 
 
 def _floats(values: ArrayLike) -> list[float]:
@@ -54,7 +87,7 @@ def _floats(values: ArrayLike) -> list[float]:
 
 
 class PlausibilityCheck:
-    """The checks of one :class:`~seacue.service.config.PlausibleSettings`.
+    """The checks of one :class:`PlausibleSettings`.
 
     Parameters
     ----------
@@ -69,13 +102,13 @@ class PlausibilityCheck:
     :class:`~seacue.errors.ProtocolError`).
     """
 
-    def __init__(self, settings: Any) -> None:
+    def __init__(self, settings: PlausibleSettings) -> None:
         self.settings = settings
-        self.f_max = float(settings.f_max_mps2)
-        self.w_max = float(settings.omega_max_rad_s)
-        self.att_max = math.radians(float(settings.roll_pitch_max_deg))
-        self.f_rate = float(settings.f_rate_max_mps3)
-        self.w_rate = float(settings.omega_rate_max_rad_s2)
+        self.f_max = settings.f_max_mps2
+        self.w_max = settings.omega_max_rad_s
+        self.att_max = math.radians(settings.roll_pitch_max_deg)
+        self.f_rate = settings.f_rate_max_mps3
+        self.w_rate = settings.omega_rate_max_rad_s2
         self._last: tuple[float, list[float], list[float]] | None = None
 
     def reset(self) -> None:

@@ -7,7 +7,9 @@ A rig file is TOML with up to four tables, each optional:
 - ``[moog]``: the Moog 6DOF2000E mapping (:meth:`MoogConfig.from_dict`);
 - ``[template]``: a template output (:meth:`TemplateConfig.from_dict`).
 
-Unknown tables and keys are errors that name them and list the valid ones.
+Unknown tables and keys are errors that name them and list the valid ones. The tables are read
+by :func:`seacue.service.config.parse_rig_tables` (this module imports the service config,
+never the other way round).
 
 The service config (``seacue run --config``) holds the same four tables, so one file serves
 ``seacue run``, ``seacue rig info`` and ``seacue mock-rig``: a file with any of the service's
@@ -25,16 +27,14 @@ from typing import Any
 import numpy as np
 
 from seacue.config import check_keys, load_toml
-from seacue.errors import ConfigError
 from seacue.link.moog import MoogConfig
 from seacue.link.template import TemplateConfig
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import condition_number
 from seacue.platform.workspace import Workspace
+from seacue.service.config import RIG_TABLES, TABLES, parse_config, parse_rig_tables
 
-__all__ = ["RigConfig", "load_rig_config", "parse_mock_rig", "rig_info"]
-
-TABLES = ("rig", "mock_rig", "moog", "template")
+__all__ = ["RigConfig", "load_rig_config", "rig_info"]
 
 
 @dataclass(frozen=True)
@@ -50,25 +50,6 @@ class RigConfig:
     link_url: str | None = None
 
 
-def parse_mock_rig(table: Any, where: str) -> dict[str, Any]:
-    """The ``[mock_rig]`` table: keyword arguments of
-    :class:`~seacue.rigsim.native.MockRigParams`, checked (names and ranges) with
-    ``where`` (the file) named in the error."""
-    from seacue.rigsim.native import MockRigParams
-
-    if not isinstance(table, dict):
-        raise ConfigError(f"{where}: [mock_rig] must be a table")
-    values = dict(table)
-    check_keys(values, MockRigParams.__dataclass_fields__, f"{where}: mock_rig")
-    try:
-        MockRigParams(**values)  # validate now, with the file named in the error
-    except ConfigError as exc:  # it names mock_rig.KEY
-        raise ConfigError(f"{where}: {exc}") from None
-    except (TypeError, ValueError) as exc:
-        raise ConfigError(f"{where}: mock_rig: {exc}") from None
-    return values
-
-
 def load_rig_config(path: str | Path | None) -> RigConfig:
     """Read ``path`` (None: every default): a rig file, or a service config (validated whole
     by :func:`seacue.service.config.parse_config`, its rig tables taken from it).
@@ -81,11 +62,8 @@ def load_rig_config(path: str | Path | None) -> RigConfig:
     if path is None:
         return RigConfig()
     doc = load_toml(path)
-    if set(doc) - set(TABLES):
-        from seacue.service.config import TABLES as SERVICE_TABLES
-        from seacue.service.config import parse_config
-
-        check_keys(doc, SERVICE_TABLES, str(path))
+    if set(doc) - set(RIG_TABLES):
+        check_keys(doc, TABLES, str(path))
         cfg = parse_config(doc, str(path))
         return RigConfig(
             cfg.geometry,
@@ -95,19 +73,7 @@ def load_rig_config(path: str | Path | None) -> RigConfig:
             cfg.link.protocol,
             cfg.link.url,
         )
-    for name in TABLES:
-        if name in doc and not isinstance(doc[name], dict):
-            raise ConfigError(f"{path}: [{name}] must be a table")
-    kw: dict[str, Any] = {}
-    if "rig" in doc:
-        kw["geometry"] = StewartGeometry.from_dict(doc["rig"], f"{path}: rig")
-    if "mock_rig" in doc:
-        kw["mock_rig"] = parse_mock_rig(doc["mock_rig"], str(path))
-    if "moog" in doc:
-        kw["moog"] = MoogConfig.from_dict(doc["moog"], f"{path}: moog")
-    if "template" in doc:
-        kw["template"] = TemplateConfig.from_dict(doc["template"], f"{path}: template")
-    return RigConfig(**kw)
+    return RigConfig(**parse_rig_tables(doc, str(path)))
 
 
 def rig_info(geometry: StewartGeometry) -> dict[str, Any]:
