@@ -199,7 +199,13 @@ class StewartGeometry:
                         for i, r in enumerate(rows)
                     ]
                 )
-            return cls(joints[0], joints[1], rig.home_height, rig.stroke, **rig.limits())
+            return cls(
+                np.array(joints[0]),
+                np.array(joints[1]),
+                rig.home_height,
+                rig.stroke,
+                **rig.limits(),
+            )
         except KinematicsError as exc:
             raise ConfigError(f"{where}: {exc}") from None
 

@@ -3,10 +3,9 @@
 :func:`parse_config <seacue.service.config.parse_config>` checks each key on its own. The
 checks here look at what the run will open and at how the tables fit together:
 
-- :func:`open_checks`: every file and port the run opens at start (the replay, its format,
-  mounting and specific-force settings; the telemetry file; key files; the motion-input
-  port; a serial device) and the rig codec, built as the run builds it. ``seacue run`` runs
-  these first and refuses to start on an error, so the two agree.
+- :func:`open_checks <seacue.service.openchecks.open_checks>`: every file and port the run
+  opens at start and the rig codec, built as the run builds it. ``seacue run`` runs these
+  first and refuses to start on an error, so the two agree.
 - :func:`cross_checks`: codec envelopes and value ranges against the workspace and the
   washout's output limits (naming a pose the codec's range cuts), the park timeout
   against the park ramp of a rig without feedback, the frame rate a Moog MBC expects.
@@ -21,18 +20,17 @@ sentence saying what happens at run time.
 from __future__ import annotations
 
 import dataclasses
-import errno
 import logging
 import math
-import os
-import socket
-from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from seacue.cueing.params import ClassicalParams
 from seacue.errors import SeacueError
+from seacue.service.config import ServiceConfig
+from seacue.service.openchecks import Finding, open_checks
+from seacue.service.rigfile import RigConfig
 
 __all__ = [
     "MOOG_A_MAX_MPS2",
@@ -57,24 +55,6 @@ _POSE_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 _ROTATION = (False, False, False, True, True, True)
 
 
-@dataclass(frozen=True)
-class Finding:
-    """One finding: ``level`` (``"error"`` or ``"warning"``), the config ``keys`` it is
-    about (``table.key``; a key of the rig's own file is prefixed with that file) and a
-    one-sentence ``message``."""
-
-    level: str
-    keys: tuple[str, ...]
-    message: str
-
-    def as_dict(self) -> dict[str, Any]:
-        """As JSON: ``{"level", "keys", "message"}``."""
-        return {"level": self.level, "keys": list(self.keys), "message": self.message}
-
-    def __str__(self) -> str:
-        return f"{self.level} [{', '.join(self.keys)}]: {self.message}"
-
-
 def _err(keys: tuple[str, ...], message: str) -> Finding:
     return Finding("error", keys, message)
 
@@ -87,207 +67,6 @@ def _fmt(name: str, v: float) -> str:
     if _ROTATION[_POSE_NAMES.index(name)]:
         return f"{math.degrees(v):+.1f} deg"
     return f"{v:+.3f} m"
-
-
-# -- files and ports ------------------------------------------------------------------------------
-
-
-def _replay(cfg: Any) -> list[Finding]:
-    from seacue.service.sources import load_replay
-
-    s = cfg.source
-    path = s.file
-    out: list[Finding] = []
-    try:
-        motion = load_replay(s, cfg.rate_hz)
-    except IsADirectoryError:
-        return [_err(("source.replay.file",), f"{path} is a folder, not a recording")]
-    except OSError as exc:
-        return [_err(("source.replay.file",), f"cannot read {path}: {exc.strerror or exc}")]
-    except UnicodeDecodeError as exc:
-        return [
-            _err(
-                ("source.replay.file", "source.replay.format"),
-                f"{path} is not UTF-8 text (byte {exc.start}: {exc.reason}) and no binary "
-                "format was recognised; give source.replay.format (docs/imu.md)",
-            )
-        ]
-    except (SeacueError, ValueError) as exc:
-        text = str(exc)
-        if text.startswith("source.replay."):
-            key = text.split(":", 1)[0]
-        elif text.startswith("mounting"):
-            key = "source.replay.mounting"
-        else:
-            key = "source.replay.file"
-        if not text.startswith(key) and str(path) not in text:
-            text = f"{path}: {text}"
-        return [_err((key,), text)]
-    n = len(getattr(motion, "t", ()))
-    if n < 2:
-        out.append(_err(("source.replay.file",), f"{path}: a replay needs at least two samples"))
-    if s.mounting is not None and s.format in ("auto", "seacue") and _is_seacue_csv(path):
-        out.append(
-            _warn(
-                ("source.replay.mounting",),
-                f"{path} is a seacue VehicleMotion CSV (already in vehicle axes): "
-                "source.replay.mounting, specific_force and acc_sign are not used",
-            )
-        )
-    return out
-
-
-def _is_seacue_csv(path: str) -> bool:
-    from seacue.errors import MotionDataError
-    from seacue.motion import VehicleMotion
-
-    try:
-        VehicleMotion.from_csv(path)
-    except (MotionDataError, OSError, UnicodeDecodeError, ValueError):
-        return False
-    return True
-
-
-def _telemetry(cfg: Any) -> list[Finding]:
-    te = cfg.telemetry
-    if not te.file:
-        return []
-    out: list[Finding] = []
-    p = Path(te.file)
-    if te.format == "parquet":
-        try:
-            import pyarrow  # noqa: F401
-        except ImportError:
-            out.append(
-                _err(
-                    ("telemetry.format",),
-                    'telemetry.format = "parquet" needs pyarrow, which is not installed '
-                    '(pip install pyarrow, or format = "csv")',
-                )
-            )
-    if p.is_dir():
-        return [*out, _err(("telemetry.file",), f"{p} is a folder; give a file name")]
-    existed = p.exists()
-    try:
-        with p.open("a", encoding="utf-8"):  # append: an existing file is not truncated
-            pass
-    except OSError as exc:
-        why = exc.strerror or str(exc)
-        if not p.parent.is_dir():
-            why = f"the folder {p.parent} does not exist"
-        return [*out, _err(("telemetry.file",), f"cannot write the telemetry file {p}: {why}")]
-    if not existed:
-        try:
-            p.unlink()
-        except OSError:  # pragma: no cover - just created
-            pass
-    return out
-
-
-def _key_files(cfg: Any) -> list[Finding]:
-    from seacue.wire import load_key
-
-    out: list[Finding] = []
-    for key, path, used, why in (
-        ("source.udp.key_file", cfg.source.key_file, cfg.source.kind == "udp", "source.kind"),
-        (
-            "link.key_file",
-            getattr(cfg.link, "key_file", None),
-            cfg.link.protocol == "native",
-            "link.protocol",
-        ),
-    ):
-        if not path:
-            continue
-        try:
-            load_key(path, key)
-        except SeacueError as exc:
-            out.append(_err((key,), str(exc)))
-            continue
-        if not used:
-            out.append(_warn((key, why), f"{key} is set but not used with this {why}"))
-    return out
-
-
-def _ports(cfg: Any) -> list[Finding]:
-    from seacue.link.transport import parse_url
-
-    out: list[Finding] = []
-    if cfg.source.kind == "udp":
-        host, port = cfg.source.listen
-        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        try:
-            sock.bind((host, port))
-        except OSError as exc:
-            hint = " (is another seacue run using it?)" if exc.errno == errno.EADDRINUSE else ""
-            out.append(
-                _err(
-                    ("source.udp.listen",),
-                    f"cannot listen on {host}:{port}: {exc.strerror or exc}{hint}",
-                )
-            )
-        finally:
-            sock.close()
-    spec = parse_url(cfg.link.url)
-    if spec["kind"] == "udp" and spec.get("bind") is not None:
-        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        try:
-            sock.bind(tuple(spec["bind"]))
-        except OSError as exc:
-            bhost, bport = spec["bind"]
-            out.append(
-                _err(
-                    ("link.url",),
-                    f"cannot bind the rig link to {bhost}:{bport} (?bind= of {cfg.link.url}): "
-                    f"{exc.strerror or exc}",
-                )
-            )
-        finally:
-            sock.close()
-    if spec["kind"] == "serial" and not spec["port"].startswith("loop://"):
-        # Not opened: opening a serial port toggles DTR, which resets many microcontrollers.
-        # A warning: a USB adapter appears when it is plugged in.
-        if not os.path.exists(spec["port"]):
-            out.append(
-                _warn(
-                    ("link.url",),
-                    f"no serial device {spec['port']} (yet): seacue run cannot start until it "
-                    "is there (plugged in, with permission to open it)",
-                )
-            )
-    return out
-
-
-def _codec(cfg: Any) -> list[Finding]:
-    from seacue.service.runner import make_codec
-
-    try:
-        make_codec(cfg)
-    except SeacueError as exc:
-        return [_err(("link.protocol", cfg.link.protocol), str(exc))]
-    return []
-
-
-def open_checks(cfg: Any) -> list[Finding]:
-    """The files, ports and codec the run opens at start (see the module docstring).
-
-    Parameters
-    ----------
-    cfg : ServiceConfig
-        A parsed config (command-line overrides applied).
-
-    Returns
-    -------
-    list of Finding
-    """
-    out: list[Finding] = []
-    if cfg.source.kind == "replay":
-        out += _replay(cfg)
-    out += _telemetry(cfg)
-    out += _key_files(cfg)
-    out += _ports(cfg)
-    out += _codec(cfg)
-    return out
 
 
 # -- how the tables fit together ------------------------------------------------------------------
@@ -303,7 +82,7 @@ def _rate_channel_gain(wn: float, zeta: float) -> float:
     return float(np.trapezoid(np.abs(h), t))
 
 
-def washout_bounds(params: Any) -> tuple[list[float], list[str]]:
+def washout_bounds(params: ClassicalParams) -> tuple[list[float], list[str]]:
     """The largest magnitude of each pose DOF the classical washout can command, whatever its
     input, and what sets it.
 
@@ -338,7 +117,7 @@ def washout_bounds(params: Any) -> tuple[list[float], list[str]]:
     return bounds, why
 
 
-def _reach(cfg: Any) -> list[tuple[str, float, str]]:
+def _reach(cfg: ServiceConfig) -> list[tuple[str, float, str]]:
     """Per DOF and sign, the largest single-DOF pose both the washout and the workspace
     allow (the washout alone with ``limits.pose_limiter = false``): ``(name, signed value,
     what limits it)``."""
@@ -385,7 +164,7 @@ def _merge(
     return out
 
 
-def _moog_envelope(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Finding]:
+def _moog_envelope(cfg: ServiceConfig, reach: list[tuple[str, float, str]]) -> list[Finding]:
     from seacue.link.moog import DOF_ORDER
 
     m = cfg.moog
@@ -412,7 +191,7 @@ def _moog_envelope(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Findin
     )
 
 
-def _template_range(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Finding]:
+def _template_range(cfg: ServiceConfig, reach: list[tuple[str, float, str]]) -> list[Finding]:
     from seacue.platform.kinematics import inverse_kinematics
 
     vr = cfg.template.value_range
@@ -463,10 +242,12 @@ def _template_range(cfg: Any, reach: list[tuple[str, float, str]]) -> list[Findi
 def _ramp_speed() -> float:
     from seacue.link.codec import RigSession
 
-    return float(RigSession.__dataclass_fields__["ramp_speed"].default)
+    default = RigSession.__dataclass_fields__["ramp_speed"].default
+    assert isinstance(default, float)
+    return default
 
 
-def _park_ramp(cfg: Any) -> list[Finding]:
+def _park_ramp(cfg: ServiceConfig) -> list[Finding]:
     from seacue.service.runner import make_codec
 
     try:
@@ -502,7 +283,7 @@ def _park_ramp(cfg: Any) -> list[Finding]:
     return []
 
 
-def cross_checks(cfg: Any) -> list[Finding]:
+def cross_checks(cfg: ServiceConfig) -> list[Finding]:
     """How the tables fit together (see the module docstring).
 
     Parameters
@@ -539,7 +320,9 @@ def _fields(obj: Any) -> dict[str, Any]:
     return {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
 
 
-def rig_checks(cfg: Any, rig: Any = None, rig_origin: str = "rig config") -> list[Finding]:
+def rig_checks(
+    cfg: ServiceConfig, rig: RigConfig | None = None, rig_origin: str = "rig config"
+) -> list[Finding]:
     """The service's ``[rig]`` limits and protocol tables against the rig's own.
 
     Parameters
@@ -650,6 +433,8 @@ def rig_checks(cfg: Any, rig: Any = None, rig_origin: str = "rig config") -> lis
     return out
 
 
-def check_config(cfg: Any, rig: Any = None, rig_origin: str = "rig config") -> list[Finding]:
+def check_config(
+    cfg: ServiceConfig, rig: RigConfig | None = None, rig_origin: str = "rig config"
+) -> list[Finding]:
     """Every check: :func:`open_checks`, :func:`cross_checks` and :func:`rig_checks`."""
     return [*open_checks(cfg), *cross_checks(cfg), *rig_checks(cfg, rig, rig_origin)]

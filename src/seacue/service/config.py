@@ -17,7 +17,7 @@ import tomllib
 import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from seacue.config import check_fields, check_keys, check_types, kwargs_from_table, read_table, spec
 from seacue.config import from_table as _from_table
@@ -50,6 +50,7 @@ __all__ = [
 ]
 
 log = logging.getLogger(__name__)
+T = TypeVar("T")
 
 #: The tables a rig file may hold (also read from a service config).
 RIG_TABLES = ("rig", "mock_rig", "moog", "template")
@@ -315,7 +316,7 @@ class _Deprecated:
     capacity_s: float = field(default=60.0, metadata=spec("s", 1.0, 86400.0))
 
 
-def _build(cls: type[Any], kw: dict[str, Any], origin: str) -> Any:
+def _build(cls: type[T], kw: dict[str, Any], origin: str) -> T:
     """``cls(**kw)``, an error of its own checks prefixed with the file."""
     try:
         return cls(**kw)
@@ -367,7 +368,7 @@ def _source(doc: dict[str, Any], f: str) -> SourceSettings:
     kw["key_file"] = _relative(kw.get("key_file"), f)
     if kw.get("kind") == "replay":
         kw["file"] = _relative(kw.get("file"), f)
-    return _build(SourceSettings, kw, f)  # type: ignore[no-any-return]
+    return _build(SourceSettings, kw, f)
 
 
 def _relative(path: str | None, origin: str) -> str | None:
@@ -424,7 +425,7 @@ def parse_config(doc: dict[str, Any], origin: str = "<config>", text: str = "") 
         )
         log.warning("%s.capacity_s is deprecated and has no effect (telemetry streams)", w)
     kw["telemetry"] = _build(TelemetrySettings, tk, f)
-    return _build(ServiceConfig, {**kw, "origin": origin, "text": text}, f)  # type: ignore[no-any-return]
+    return _build(ServiceConfig, {**kw, "origin": origin, "text": text}, f)
 
 
 def load_config(path: str | Path) -> ServiceConfig:

@@ -83,7 +83,7 @@ def _floats(values: ArrayLike) -> list[float]:
         out = tolist()
         if isinstance(out, list):
             return out
-    return [float(v) for v in values]  # type: ignore[union-attr]
+    return [float(v) for v in np.asarray(values, dtype=np.float64).ravel()]
 
 
 class PlausibilityCheck:
