@@ -20,7 +20,8 @@ run`` would, and its rig tables are taken from it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +33,7 @@ from seacue.link.template import TemplateConfig
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import condition_number
 from seacue.platform.workspace import Workspace
+from seacue.rigsim.native import MockRigParams
 from seacue.service.config import RIG_TABLES, TABLES, parse_config, parse_rig_tables
 
 __all__ = ["RigConfig", "load_rig_config", "rig_info"]
@@ -48,6 +50,42 @@ class RigConfig:
     template: TemplateConfig = field(default_factory=TemplateConfig)
     protocol: str | None = None
     link_url: str | None = None
+
+    def __post_init__(self) -> None:
+        MockRigParams(**self.mock_rig)  # checked (names mock_rig.KEY)
+
+    @property
+    def mock_params(self) -> MockRigParams:
+        """The mock rig's behaviour: ``[mock_rig]`` over the defaults."""
+        return MockRigParams(**self.mock_rig)
+
+    def with_overrides(
+        self,
+        mock_rig: Mapping[str, Any] | None = None,
+        template: Mapping[str, Any] | None = None,
+        moog: Mapping[str, Any] | None = None,
+    ) -> RigConfig:
+        """The tables with fields replaced (``seacue mock-rig``'s options over its
+        ``--config``): keyword arguments of :class:`~seacue.rigsim.native.MockRigParams`,
+        :class:`~seacue.link.template.TemplateConfig` and :class:`~seacue.link.moog.MoogConfig`;
+        a value of None is not given.
+
+        Raises
+        ------
+        ConfigError
+            From the class whose value is out of range (naming ``mock_rig.KEY``,
+            ``template.KEY`` or ``moog.KEY``).
+        """
+
+        def given(values: Mapping[str, Any] | None) -> dict[str, Any]:
+            return {k: v for k, v in (values or {}).items() if v is not None}
+
+        return replace(
+            self,
+            mock_rig={**self.mock_rig, **given(mock_rig)},
+            template=replace(self.template, **given(template)),
+            moog=replace(self.moog, **given(moog)),
+        )
 
 
 def load_rig_config(path: str | Path | None) -> RigConfig:

@@ -32,8 +32,9 @@ import numpy as np
 from seacue.arrays import FloatArray
 from seacue.errors import ConfigError, MotionDataError, ProtocolError, SeacueError
 from seacue.motion import VehicleMotion
+from seacue.service.config import SourceSettings
 from seacue.service.motioninput import JSON_MAX_BYTES, MotionInputReceiver, reason_of
-from seacue.service.plausible import PlausibilityCheck
+from seacue.service.plausible import PlausibilityCheck, PlausibleSettings
 from seacue.service.resample import Resampler
 
 __all__ = [
@@ -54,9 +55,7 @@ DRAIN_MAX = 4096
 _RECV_BYTES = JSON_MAX_BYTES + 1
 
 
-def _default_settings() -> Any:
-    from seacue.service.config import SourceSettings
-
+def _default_settings() -> SourceSettings:
     return SourceSettings()
 
 
@@ -145,7 +144,7 @@ class ShipSource(_Status):
     name = "ship"
     mode = "ship"
 
-    def __init__(self, scenario: Any, dt: float, settings: Any = None) -> None:
+    def __init__(self, scenario: Any, dt: float, settings: SourceSettings | None = None) -> None:
         from seacue.ship.simulation import ShipSimulation
 
         settings = settings if settings is not None else _default_settings()
@@ -242,7 +241,11 @@ class UdpSource(_Status):
     name = "udp"
 
     def __init__(
-        self, host: str, port: int, settings: Any = None, key: bytes | None = None
+        self,
+        host: str,
+        port: int,
+        settings: SourceSettings | None = None,
+        key: bytes | None = None,
     ) -> None:
         from seacue.wire import load_key
 
@@ -446,7 +449,7 @@ class ReplaySource(_Status):
         motion: VehicleMotion,
         speed: float = 1.0,
         loop: bool = False,
-        plausible: Any = None,
+        plausible: PlausibleSettings | None = None,
         origin: str = "the recording",
         stale_s: float = 0.25,
     ) -> None:
@@ -511,10 +514,12 @@ class ReplaySource(_Status):
         pass
 
 
-def load_replay(settings: Any, rate_hz: float) -> VehicleMotion:
+def load_replay(settings: SourceSettings, rate_hz: float) -> VehicleMotion:
     """A recording as :class:`VehicleMotion`: a seacue VehicleMotion CSV, or an IMU log
     converted to body axes on a uniform grid at ``rate_hz`` (:mod:`seacue.imu.motion`)."""
     path, fmt = settings.file, settings.format
+    if path is None:
+        raise ConfigError('source.replay.file: required when source.kind = "replay"')
     if fmt in ("auto", "seacue"):
         try:
             return VehicleMotion.from_csv(path)
@@ -539,7 +544,7 @@ def load_replay(settings: Any, rate_hz: float) -> VehicleMotion:
     )
 
 
-def make_source(settings: Any, dt: float) -> MotionSource:
+def make_source(settings: SourceSettings, dt: float) -> MotionSource:
     """The source of a :class:`~seacue.service.config.SourceSettings`."""
     if settings.kind == "ship":
         scenario = settings.scenario

@@ -57,6 +57,7 @@ from numpy.typing import NDArray
 from seacue.arrays import FloatArray
 from seacue.errors import ConfigError, SeacueError
 from seacue.link.codec import Phase, StatusState
+from seacue.service.config import ServiceConfig, TelemetrySettings
 
 __all__ = [
     "COLUMNS",
@@ -572,7 +573,7 @@ class TelemetryWriter:
             log.error("telemetry %s: closing failed: %s", self.path, exc)
 
 
-def open_telemetry(cfg: Any) -> TelemetryWriter | None:
+def open_telemetry(cfg: ServiceConfig) -> TelemetryWriter | None:
     """The writer of a :class:`~seacue.service.config.ServiceConfig`'s ``[telemetry]`` (None
     when ``file`` is unset); the header holds the config's origin and text."""
     te = cfg.telemetry
@@ -586,7 +587,7 @@ def open_telemetry(cfg: Any) -> TelemetryWriter | None:
     return TelemetryWriter(te.file, te.format, header, te.flush_s, max_rows, background=True)
 
 
-def check_telemetry(settings: Any) -> None:
+def check_telemetry(settings: TelemetrySettings) -> None:
     """Check ``[telemetry]`` without touching an existing file: the format's dependency, the
     directory exists and is writable, the path is not a directory.
 
