@@ -361,8 +361,9 @@ def _say_code(bad: _Bad, label: str, whole: Any) -> str:
         return f"{label} must be one of {bad.choices()}, got {bad.value!r}"
     s = bad.spec
     assert s is not None
+    unit = _unit(s)
     if s.lo == -math.inf and s.hi == math.inf:
-        rng = "finite"
+        rng, unit = "finite", ""
     elif bad.integer:
         rng = f"an integer in {s.lo}..{s.hi}"
     elif s.hi == math.inf:
@@ -372,8 +373,9 @@ def _say_code(bad: _Bad, label: str, whole: Any) -> str:
     else:
         rng = f"in [{s.lo}, {s.hi}]"
     if bad.index is not None:
-        return f"{label} values must be {rng}{_unit(s)}, got {tuple(whole)}"
-    return f"{label} must be {rng}, got {bad.value}{_unit(s)}"
+        shown = tuple(whole) if isinstance(whole, Iterable) else whole
+        return f"{label} values must be {rng}{unit}, got {shown}"
+    return f"{label} must be {rng}, got {bad.value}{unit}"
 
 
 def _say_file(bad: _Bad, name: str) -> str:

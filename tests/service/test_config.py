@@ -111,3 +111,11 @@ def test_scenario_errors_name_the_table_once(tmp_path):
     msg = _err(tmp_path, '[source.ship]\nrudder_times = "x"\n')
     # Before: "bad.toml: source.ship: bad.toml: source.ship: could not convert ...".
     assert msg.count("source.ship") == 1 and msg.startswith(str(tmp_path / "bad.toml"))
+
+
+def test_a_bad_scenario_value_names_its_key_and_type(tmp_path):
+    # Before: "bad.toml: source.ship: could not convert string to float: 'x'" (no key named).
+    msg = _err(tmp_path, '[source.ship]\nrudder_times = "x"\n')
+    assert "bad.toml: source.ship.rudder_times: expected a list of numbers, got 'x'" in msg
+    msg = _err(tmp_path, '[source.ship]\nhs = "big"\n')
+    assert "bad.toml: source.ship.hs: expected a number, got 'big'" in msg
