@@ -256,8 +256,8 @@ class ServiceConfig:
 
     def __post_init__(self) -> None:
         check_fields(self, "service")
-        if self.mock_rig:
-            MockRigParams(**self.mock_rig)
+        check_keys(self.mock_rig, MockRigParams.__dataclass_fields__, "mock_rig")
+        MockRigParams(**self.mock_rig)  # checked, naming mock_rig.KEY
         lo, hi = self.geometry.stroke
         if self.limits.stroke_margin_m * 2 >= hi - lo:
             raise ConfigError(

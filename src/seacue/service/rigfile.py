@@ -52,7 +52,8 @@ class RigConfig:
     link_url: str | None = None
 
     def __post_init__(self) -> None:
-        MockRigParams(**self.mock_rig)  # checked (names mock_rig.KEY)
+        check_keys(self.mock_rig, MockRigParams.__dataclass_fields__, "mock_rig")
+        MockRigParams(**self.mock_rig)  # checked, naming mock_rig.KEY
 
     @property
     def mock_params(self) -> MockRigParams:
