@@ -7,6 +7,7 @@ import pytest
 
 import seacue.service.config
 from seacue.errors import ConfigError
+from seacue.rigsim.native import MockRigParams
 from seacue.service.rigfile import RigConfig, load_rig_config
 
 
@@ -34,7 +35,7 @@ def test_rig_file_tables_and_errors(tmp_path):
     )
     rig = load_rig_config(path)
     assert rig.geometry.max_velocity == 0.3 and rig.moog.mode == "length"
-    assert rig.mock_params.ramp_speed == 0.5 and rig.protocol is None
+    assert MockRigParams(**rig.mock_rig).ramp_speed == 0.5 and rig.protocol is None
     path.write_text("[moog]\nheave_sign = 2\n")
     with pytest.raises(ConfigError, match=r"rig\.toml: moog\.heave_sign: 2\.0 is not one of"):
         load_rig_config(path)
@@ -48,17 +49,8 @@ def test_rig_file_tables_and_errors(tmp_path):
         load_rig_config(path)
 
 
-def test_overrides_of_the_mock_rig_options():
-    rig = RigConfig(mock_rig={"timeout_s": 0.5})
-    out = rig.with_overrides(
-        mock_rig={"ramp_speed": 0.3, "timeout_s": None},  # None: the option was not given
-        template={"bits": 12, "format": None},
-        moog={"heave_sign": -1.0},
-    )
-    assert out.mock_params.timeout_s == 0.5 and out.mock_params.ramp_speed == 0.3
-    assert out.template.bits == 12 and out.template.format == rig.template.format
-    assert out.moog.heave_sign == -1.0 and rig.moog.heave_sign == 1.0
-    with pytest.raises(ConfigError, match=r"^mock_rig\.timeout_s must be in \[0\.01, 60\.0\]"):
-        rig.with_overrides(mock_rig={"timeout_s": 100})
-    with pytest.raises(ConfigError, match=r"^moog\.mode must be one of dof, length"):
-        rig.with_overrides(moog={"mode": "x"})
+def test_a_rig_config_built_in_code_checks_its_mock_rig_table():
+    with pytest.raises(ConfigError, match=r"^mock_rig: unknown key\(s\) ramp; valid keys"):
+        RigConfig(mock_rig={"ramp": 1.0})
+    with pytest.raises(ConfigError, match=r"^mock_rig\.ramp_speed must be in \[0\.001, 10\.0\]"):
+        RigConfig(mock_rig={"ramp_speed": 100})

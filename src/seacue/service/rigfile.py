@@ -20,8 +20,7 @@ run`` would, and its rig tables are taken from it.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -54,39 +53,6 @@ class RigConfig:
     def __post_init__(self) -> None:
         check_keys(self.mock_rig, MockRigParams.__dataclass_fields__, "mock_rig")
         MockRigParams(**self.mock_rig)  # checked, naming mock_rig.KEY
-
-    @property
-    def mock_params(self) -> MockRigParams:
-        """The mock rig's behaviour: ``[mock_rig]`` over the defaults."""
-        return MockRigParams(**self.mock_rig)
-
-    def with_overrides(
-        self,
-        mock_rig: Mapping[str, Any] | None = None,
-        template: Mapping[str, Any] | None = None,
-        moog: Mapping[str, Any] | None = None,
-    ) -> RigConfig:
-        """The tables with fields replaced (``seacue mock-rig``'s options over its
-        ``--config``): keyword arguments of :class:`~seacue.rigsim.native.MockRigParams`,
-        :class:`~seacue.link.template.TemplateConfig` and :class:`~seacue.link.moog.MoogConfig`;
-        a value of None is not given.
-
-        Raises
-        ------
-        ConfigError
-            From the class whose value is out of range (naming ``mock_rig.KEY``,
-            ``template.KEY`` or ``moog.KEY``).
-        """
-
-        def given(values: Mapping[str, Any] | None) -> dict[str, Any]:
-            return {k: v for k, v in (values or {}).items() if v is not None}
-
-        return replace(
-            self,
-            mock_rig={**self.mock_rig, **given(mock_rig)},
-            template=replace(self.template, **given(template)),
-            moog=replace(self.moog, **given(moog)),
-        )
 
 
 def load_rig_config(path: str | Path | None) -> RigConfig:
