@@ -7,7 +7,7 @@ same metadata, so each default and range is written once, on the field.
 
 Every reader takes ``where``, a dotted location such as ``"rig.toml: rig"``, and puts it at the
 start of its message, so a user sees exactly what to fix. The same check speaks two ways: for
-an object built in code ``source.kind must be one of ship, udp, replay, got 'shp'``, for a file
+an object built in code ``source.kind must be 'ship', 'udp' or 'replay', got 'shp'``, for a file
 ``run.toml: source.kind: 'shp' is not one of ship, udp, replay``.
 """
 
@@ -253,8 +253,15 @@ class _Bad(Exception):
         self.spec, self.integer = spec, integer
 
     def choices(self) -> str:
+        """``a, b, c`` (for a file)."""
         assert self.spec is not None and self.spec.choices is not None
         return ", ".join(str(c) for c in self.spec.choices)
+
+    def alternatives(self) -> str:
+        """``'a', 'b' or 'c'`` (for code)."""
+        assert self.spec is not None and self.spec.choices is not None
+        *head, last = (repr(c) for c in self.spec.choices)
+        return f"{', '.join(head)} or {last}" if head else last
 
 
 def _as_number(v: Any, integer: bool, expected: str) -> float | int:
@@ -358,7 +365,7 @@ def _say_code(bad: _Bad, label: str, whole: Any) -> str:
     if bad.kind == "length":
         return f"{label} must have {bad.expected} values, got {bad.value}"
     if bad.kind == "choice":
-        return f"{label} must be one of {bad.choices()}, got {bad.value!r}"
+        return f"{label} must be {bad.alternatives()}, got {bad.value!r}"
     s = bad.spec
     assert s is not None
     unit = _unit(s)
