@@ -53,7 +53,7 @@ def test_template_with_replaces_only_what_is_given():
         "<2>",
     )
     assert template_with(t, encoding="binary").binary is True
-    with pytest.raises(ConfigError, match=r"template bits must be an integer in 1\.\.32"):
+    with pytest.raises(ConfigError, match=r"template\.bits must be an integer in 1\.\.32"):
         template_with(base, bits=40)  # the new config is validated like any other
 
 
