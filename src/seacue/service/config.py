@@ -28,7 +28,6 @@ from seacue.link.moog import MoogConfig
 from seacue.link.template import TemplateConfig
 from seacue.link.transport import parse_url
 from seacue.platform.geometry import StewartGeometry
-from seacue.rigsim.native import MockRigParams
 from seacue.service.example import EXAMPLE_CONFIG
 from seacue.service.plausible import PlausibleSettings
 
@@ -256,8 +255,11 @@ class ServiceConfig:
 
     def __post_init__(self) -> None:
         check_fields(self, "service")
-        check_keys(self.mock_rig, MockRigParams.__dataclass_fields__, "mock_rig")
-        MockRigParams(**self.mock_rig)  # checked, naming mock_rig.KEY
+        if self.mock_rig:  # the mock rig's module only when a [mock_rig] table is given
+            from seacue.rigsim.native import MockRigParams
+
+            check_keys(self.mock_rig, MockRigParams.__dataclass_fields__, "mock_rig")
+            MockRigParams(**self.mock_rig)  # checked, naming mock_rig.KEY
         lo, hi = self.geometry.stroke
         if self.limits.stroke_margin_m * 2 >= hi - lo:
             raise ConfigError(
@@ -390,6 +392,8 @@ def parse_rig_tables(doc: dict[str, Any], f: str) -> dict[str, Any]:
     if "rig" in doc:
         kw["geometry"] = StewartGeometry.from_dict(_table(doc, "rig", f), f"{f}: rig")
     if "mock_rig" in doc:
+        from seacue.rigsim.native import MockRigParams
+
         kw["mock_rig"] = kwargs_from_table(MockRigParams, doc["mock_rig"], f, "mock_rig")
     if "moog" in doc:
         kw["moog"] = MoogConfig.from_dict(_table(doc, "moog", f), f"{f}: moog")
