@@ -35,10 +35,7 @@ __all__ = [
     "check_keys",
     "check_types",
     "from_table",
-    "get_bool",
-    "get_float",
     "get_floats",
-    "get_str",
     "kwargs_from_table",
     "load_toml",
     "read_table",
@@ -70,22 +67,6 @@ def check_keys(table: Mapping[str, Any], allowed: Iterable[str], where: str) -> 
         )
 
 
-def get_float(
-    table: Mapping[str, Any],
-    key: str,
-    where: str,
-    lo: float = -math.inf,
-    hi: float = math.inf,
-    default: float | None = None,
-) -> float:
-    """``table[key]`` as a float in ``[lo, hi]`` (``default`` if absent and given)."""
-    if key not in table:
-        if default is None:
-            raise ConfigError(f"{where}.{key}: required key is missing")
-        return float(default)
-    return _number(table[key], f"{where}.{key}", lo, hi)
-
-
 def _number(v: Any, name: str, lo: float, hi: float) -> float:
     """``v`` as a finite float in ``[lo, hi]``; ``name`` says where it came from."""
     if isinstance(v, bool) or not isinstance(v, int | float):
@@ -115,32 +96,6 @@ def get_floats(
     return [_number(x, f"{where}.{key}[{i}]", lo, hi) for i, x in enumerate(v)]
 
 
-def get_bool(table: Mapping[str, Any], key: str, where: str, default: bool) -> bool:
-    """``table[key]`` as a boolean (``default`` if absent)."""
-    v = table.get(key, default)
-    if not isinstance(v, bool):
-        raise ConfigError(f"{where}.{key}: expected true or false, got {v!r}")
-    return v
-
-
-def get_str(
-    table: Mapping[str, Any],
-    key: str,
-    where: str,
-    default: str | None,
-    choices: Iterable[str] | None = None,
-) -> str | None:
-    """``table[key]`` as a string (``default`` if absent), one of ``choices`` if given."""
-    v = table.get(key, default)
-    if v is not None and not isinstance(v, str):
-        raise ConfigError(f"{where}.{key}: expected a string, got {v!r}")
-    if choices is not None:
-        allowed = tuple(choices)
-        if v not in allowed:
-            raise ConfigError(f"{where}.{key}: {v!r} is not one of {', '.join(allowed)}")
-    return v
-
-
 # -- the schema: units and ranges as dataclass field metadata --------------------------------------
 
 #: The key of a field's :class:`Spec` in its ``dataclasses.field(metadata=...)``.
@@ -159,8 +114,6 @@ class Spec:
         Closed range of the value, or of each element of a tuple.
     choices : tuple or None
         The values allowed (instead of a range).
-    doc : str
-        One line on the field, for documentation.
     key : str or None
         The field's key in a TOML table when it differs from the field name.
     table : str or None
@@ -177,7 +130,6 @@ class Spec:
     lo: float = -math.inf
     hi: float = math.inf
     choices: tuple[Any, ...] | None = None
-    doc: str = ""
     key: str | None = None
     table: str | None = None
     n: int | None = None
@@ -190,7 +142,6 @@ def spec(
     lo: float = -math.inf,
     hi: float = math.inf,
     choices: Iterable[Any] | None = None,
-    doc: str = "",
     key: str | None = None,
     table: str | None = None,
     n: int | None = None,
@@ -203,7 +154,7 @@ def spec(
     object and :func:`read_table` on a TOML table.
     """
     ch = None if choices is None else tuple(choices)
-    return {SPEC_KEY: Spec(unit, lo, hi, ch, doc, key, table, n, broadcast, in_file)}
+    return {SPEC_KEY: Spec(unit, lo, hi, ch, key, table, n, broadcast, in_file)}
 
 
 @dataclass(frozen=True)
