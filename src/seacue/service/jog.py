@@ -28,6 +28,7 @@ from seacue.arrays import FloatArray
 from seacue.errors import ConfigError, KinematicsError
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
+from seacue.service.config import ServiceConfig
 from seacue.service.runner import ServiceRunner
 
 __all__ = ["DOF_NAMES", "JogRunner", "JogSource", "jog_cue", "jog_path", "run_jog"]
@@ -175,7 +176,7 @@ def jog_cue(
 
 
 def run_jog(
-    cfg: Any,
+    cfg: ServiceConfig,
     status: Callable[[str], None] | None = None,
     cycles: int = 3,
     transport: Any = None,
