@@ -64,11 +64,8 @@ def run_demo(
     telemetry = None if out is None else str(out / "telemetry.csv")
     with MockRigProcess(["--json"], capture_stdout=True) as rig:
         cfg = demo_config(duration_s, rate_hz, rig.port, telemetry)
-        runner = ServiceRunner(cfg)
-        try:
+        with ServiceRunner(cfg) as runner:
             summary = runner.run()
-        finally:
-            runner.transport.close()
         exit_code = rig.stop()
     summary["duration_s"] = float(duration_s)
     summary["mock_rig_exit_code"] = exit_code
@@ -82,6 +79,7 @@ def run_demo(
         runner.write_telemetry()  # (closed by the run already; idempotent)
         png = out / "telemetry.png"
         title = f"seacue demo ({duration_s:g} s at {rate_hz:g} Hz, mock rig)"
-        plot_telemetry(read_telemetry(telemetry), cfg.geometry.stroke, png, title)  # type: ignore[arg-type]
-        summary["files"] = [str(telemetry), str(png)]
+        csv = out / "telemetry.csv"  # (the telemetry file of the config)
+        plot_telemetry(read_telemetry(csv), cfg.geometry.stroke, png, title)
+        summary["files"] = [str(csv), str(png)]
     return summary

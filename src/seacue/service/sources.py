@@ -94,6 +94,7 @@ class MotionSource(Protocol):
 class _Status:
     """The status face shared by the sources (age, health, counts, warnings)."""
 
+    name: str
     mode = "hold"
     stale_s = 0.25
 
@@ -122,7 +123,7 @@ class _Status:
     def _warn(self, reason: str, message: str) -> None:
         if reason not in self._warned:
             self._warned.add(reason)
-            log.warning("%s input rejected (%s): %s", self.name, reason, message)  # type: ignore[attr-defined]
+            log.warning("%s input rejected (%s): %s", self.name, reason, message)
 
     def _status_stats(self) -> dict[str, Any]:
         return {"mode": self.mode, "accepted": self.accepted, "rejected": dict(self.rejected)}
@@ -283,7 +284,7 @@ class UdpSource(_Status):
         self.read_time_max_s = 0.0
 
     @property
-    def accepted(self) -> int:  # type: ignore[override]
+    def accepted(self) -> int:
         return self.receiver.accepted
 
     @accepted.setter
@@ -554,7 +555,8 @@ def make_source(settings: SourceSettings, dt: float) -> MotionSource:
             scenario = scenario_preset("seaway")
         return ShipSource(scenario, dt, settings)
     if settings.kind == "udp":
-        return UdpSource(*settings.listen, settings=settings)
+        host, port = settings.listen
+        return UdpSource(host, port, settings=settings)
     if settings.kind == "replay":
         return ReplaySource(
             load_replay(settings, 1.0 / dt),
