@@ -24,7 +24,7 @@ from seacue.errors import ConfigError
 from seacue.link.moog import MoogConfig
 from seacue.link.template import TemplateConfig
 from seacue.platform.geometry import RigTable
-from seacue.rigsim.native import MockRigParams
+from seacue.rigsim.actuators import MockRigParams
 from seacue.service.config import (
     EXAMPLE_CONFIG,
     EngageSettings,

@@ -34,8 +34,9 @@ from seacue.link.native import (
 from seacue.link.nativecodec import NativeCodec
 from seacue.link.template import TemplateCodec, TemplateConfig, TemplateDecoder
 from seacue.platform import StewartGeometry
+from seacue.rigsim.actuators import MockRigParams
 from seacue.rigsim.moog import MoogMockRig
-from seacue.rigsim.native import MockRig, MockRigParams
+from seacue.rigsim.native import MockRig
 from seacue.rigsim.template import TemplateMockRig
 
 GEOM = StewartGeometry.default()

@@ -23,8 +23,8 @@ from seacue.link.moog import (
     encode_response,
 )
 from seacue.platform import StewartGeometry, inverse_kinematics
+from seacue.rigsim.actuators import MockRigParams
 from seacue.rigsim.moog import MoogMockRig
-from seacue.rigsim.native import MockRigParams
 
 GEOM = StewartGeometry.default()
 # The vector: NEW_POSITION, roll 0.05, pitch -0.03, heave -0.10, surge 0.12, yaw 0,

@@ -28,7 +28,8 @@ from seacue.link.nativecodec import NativeCodec
 from seacue.link.session import Phase, RigSession
 from seacue.platform import StewartGeometry
 from seacue.platform.workspace import ActuatorRateLimiter
-from seacue.rigsim.native import MockRig, MockRigParams
+from seacue.rigsim.actuators import MockRigParams
+from seacue.rigsim.native import MockRig
 
 LENGTHS = (1.0, 1.25, 0.875, 1.5, 0.5, 1.125)  # exact in float32
 

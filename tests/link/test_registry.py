@@ -9,7 +9,7 @@ from seacue.link.nativecodec import NativeCodec
 from seacue.link.registry import PROTOCOLS, open_codec, open_feedback_framer, rig_protocol
 from seacue.link.template import TemplateCodec
 from seacue.platform import StewartGeometry
-from seacue.rigsim.native import MockRigParams
+from seacue.rigsim.actuators import MockRigParams
 from seacue.rigsim.server import MOCK_RIGS, make_mock_rig
 
 GEOM = StewartGeometry.default()

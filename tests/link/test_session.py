@@ -13,8 +13,9 @@ from seacue.link.nativecodec import NativeCodec
 from seacue.link.session import Phase, RigSession
 from seacue.link.template import TemplateCodec, TemplateConfig
 from seacue.platform import StewartGeometry, inverse_kinematics
+from seacue.rigsim.actuators import MockRigParams
 from seacue.rigsim.moog import MoogMockRig
-from seacue.rigsim.native import MockRig, MockRigParams
+from seacue.rigsim.native import MockRig
 from seacue.rigsim.template import TemplateMockRig
 
 GEOM = StewartGeometry.default()

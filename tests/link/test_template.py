@@ -13,7 +13,7 @@ from seacue.link.template import (
     TemplateEvent,
 )
 from seacue.platform import StewartGeometry
-from seacue.rigsim.native import MockRigParams
+from seacue.rigsim.actuators import MockRigParams
 from seacue.rigsim.template import TemplateMockRig, TemplateState
 
 GEOM = StewartGeometry.default()

@@ -5,6 +5,7 @@ import pytest
 from seacue.errors import ConfigError
 from seacue.link.moog import MoogConfig
 from seacue.link.template import TemplateConfig
+from seacue.rigsim.actuators import MockRigParams
 from seacue.rigsim.config import (
     DEFAULT_HOST,
     DEFAULT_PORT,
@@ -13,7 +14,6 @@ from seacue.rigsim.config import (
     moog_with,
     template_with,
 )
-from seacue.rigsim.native import MockRigParams
 
 
 def test_listen_address_defaults_link_url_and_options():

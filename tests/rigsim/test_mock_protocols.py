@@ -224,8 +224,8 @@ def test_mock_rig_key_file_errors(tmp_path):
 
 def test_moog_and_template_mock_rigs_obey_the_host_that_engaged_them():
     from seacue.link.moog import MCW, MoogState, encode_frame
+    from seacue.rigsim.actuators import MockRigParams
     from seacue.rigsim.moog import MoogMockRig
-    from seacue.rigsim.native import MockRigParams
     from seacue.rigsim.template import TemplateMockRig
 
     params = MockRigParams(power_up_s=0.0, ramp_speed=1.0, timeout_s=0.2)

@@ -18,7 +18,8 @@ from seacue.link.native import (
     encode_command,
 )
 from seacue.platform import StewartGeometry
-from seacue.rigsim.native import MockRig, MockRigParams
+from seacue.rigsim.actuators import MockRigParams
+from seacue.rigsim.native import MockRig
 from seacue.rigsim.process import MockRigProcess
 
 GEOM = StewartGeometry.default()

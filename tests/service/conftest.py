@@ -29,7 +29,8 @@ class InProcessRig:
 
     def __init__(self, clock=None, ramp_speed=1.0):
         from seacue.platform import StewartGeometry
-        from seacue.rigsim.native import MockRig, MockRigParams
+        from seacue.rigsim.actuators import MockRigParams
+        from seacue.rigsim.native import MockRig
 
         self.clock = clock
         self.now = 0.0 if clock is None else clock()

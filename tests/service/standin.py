@@ -54,7 +54,8 @@ from seacue.link.native import Kind, RigState, decode_command
 from seacue.link.template import TemplateCodec, TemplateConfig, TemplateDecoder
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import inverse_kinematics
-from seacue.rigsim.native import MockRig, MockRigParams
+from seacue.rigsim.actuators import MockRigParams
+from seacue.rigsim.native import MockRig
 from seacue.rigsim.server import make_mock_rig
 
 BEHAVIOURS = ("normal", "stuck", "silent-after-engage")

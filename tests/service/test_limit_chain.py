@@ -15,7 +15,7 @@ from seacue.link.moog import MCW, MoogConfig, decode_frame
 from seacue.link.native import decode_command
 from seacue.link.template import TemplateConfig, TemplateDecoder, TemplateFormat
 from seacue.platform import StewartGeometry, inverse_kinematics
-from seacue.rigsim.native import MockRigParams
+from seacue.rigsim.actuators import MockRigParams
 from seacue.rigsim.server import make_mock_rig
 from seacue.service.config import ServiceConfig
 from seacue.service.runner import ExitCode, ServiceRunner

@@ -7,7 +7,7 @@ import pytest
 
 import seacue.service.config
 from seacue.errors import ConfigError
-from seacue.rigsim.native import MockRigParams
+from seacue.rigsim.actuators import MockRigParams
 from seacue.service.rigfile import RigConfig, load_rig_config
 
 

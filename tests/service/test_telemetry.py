@@ -70,7 +70,8 @@ def _tolerant_rig(service_tools):
     process longer than 0.2 s would otherwise fault the rig."""
     import time
 
-    from seacue.rigsim.native import MockRig, MockRigParams
+    from seacue.rigsim.actuators import MockRigParams
+    from seacue.rigsim.native import MockRig
 
     link = service_tools.InProcessRig(clock=time.monotonic)
     link.rig = MockRig(GEOM, MockRigParams(ramp_speed=1.0, timeout_s=2.0), link.now)

@@ -12,7 +12,7 @@ from seacue.errors import ConfigError, SeacueError
 from seacue.link.moog import MoogConfig
 from seacue.link.template import TemplateConfig
 from seacue.link.transport import parse_url
-from seacue.rigsim.native import MockRigParams
+from seacue.rigsim.actuators import MockRigParams
 
 __all__ = [
     "DEFAULT_HOST",

@@ -25,7 +25,7 @@ It emulates what the host sees of an MBC, on the configured Stewart geometry:
 
 - One host at a time: the accepted engage (START or ENGAGE) binds the MBC to its sender; until
   it has been at rest (not powered, on the park lengths) for
-  :data:`~seacue.rigsim.native.SEQ_FORGET_PARKED_S`, frames from any other sender are
+  :data:`~seacue.rigsim.actuators.SEQ_FORGET_PARKED_S`, frames from any other sender are
   rejected unread (counted ``foreign_host``): they neither move the rig, nor feed its
   watchdog, nor latch a fault. They are still answered (the MBC's response carries no field
   that could tell that host it is not in control; the protocol has no sequence number).
@@ -55,7 +55,7 @@ from seacue.link.moog import (
 )
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
-from seacue.rigsim.native import SEQ_FORGET_PARKED_S, ActuatorSim, MockRigParams
+from seacue.rigsim.actuators import SEQ_FORGET_PARKED_S, ActuatorSim, MockRigParams
 
 __all__ = ["MoogMockRig"]
 

@@ -4,7 +4,7 @@
 times so that tests can run it faster than real time; :func:`serve` puts it on a UDP socket or a
 serial port (:mod:`seacue.rigsim.server`, which also runs the Moog and template mock rigs of
 :mod:`seacue.rigsim.moog` and :mod:`seacue.rigsim.template`, built on the same
-:class:`ActuatorSim`).
+:class:`~seacue.rigsim.actuators.ActuatorSim`).
 
 States: PARKED until the first valid LENGTHS command; ENGAGING while every actuator ramps from
 its present length to the commanded one at ``ramp_speed``; ENGAGED while tracking through a
@@ -14,12 +14,12 @@ PARK command parks without a fault. A command with a length outside the stroke i
 (fault bit 1) and never clamped. Fault bits 1, 2 and 8 report events since the previous
 feedback; bit 4 (timeout) stays set until the rig engages again.
 
-Once the rig has been PARKED for :data:`SEQ_FORGET_PARKED_S` (1 s), it forgets the last
-accepted ``seq``, so a restarted host that counts again from 1 is heard (otherwise it would be
-ignored for up to 2^31 commands). That is safe: the ``seq`` rule exists to drop duplicated
-and reordered datagrams, and a datagram delayed by more than a second is not plausible on a
-rig's link (UDP on a LAN, a serial line); and whatever is accepted then can only start the
-engage ramp of a parked rig at ``ramp_speed``, as a new host's first command would.
+Once the rig has been PARKED for :data:`~seacue.rigsim.actuators.SEQ_FORGET_PARKED_S` (1 s), it
+forgets the last accepted ``seq``, so a restarted host that counts again from 1 is heard
+(otherwise it would be ignored for up to 2^31 commands). That is safe: the ``seq`` rule exists
+to drop duplicated and reordered datagrams, and a datagram delayed by more than a second is not
+plausible on a rig's link (UDP on a LAN, a serial line); and whatever is accepted then can only
+start the engage ramp of a parked rig at ``ramp_speed``, as a new host's first command would.
 
 **One host at a time.** The command that engages the rig binds it to its sender (the host's
 address and port, ``peer``): from then on the rig applies commands only from that host, until
@@ -38,13 +38,9 @@ whose MAC does not match (``mac``), and its feedback carries the MAC.
 from __future__ import annotations
 
 import logging
-import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
-from seacue.arrays import FloatArray
-from seacue.config import check_fields, spec
 from seacue.link.native import (
     Command,
     CommandReceiver,
@@ -56,96 +52,11 @@ from seacue.link.native import (
     encode_feedback,
 )
 from seacue.platform.geometry import StewartGeometry
+from seacue.rigsim.actuators import SEQ_FORGET_PARKED_S, ActuatorSim, MockRigParams
 
-__all__ = ["SEQ_FORGET_PARKED_S", "ActuatorSim", "MockRig", "MockRigParams"]
+__all__ = ["MockRig"]
 
 log = logging.getLogger(__name__)
-
-#: Parked for this long, the rig forgets the last accepted seq (see the module docstring) [s].
-SEQ_FORGET_PARKED_S = 1.0
-
-
-@dataclass(frozen=True)
-class MockRigParams:
-    """Behaviour of the mock rig.
-
-    Parameters
-    ----------
-    timeout_s : float
-        No valid command for this long parks the rig with the timeout fault [s].
-    ramp_speed : float
-        Actuator speed while engaging and parking [m/s].
-    servo_time_constant : float
-        First-order lag of each actuator's position loop while engaged [s].
-    feedback_period_s : float
-        Unsolicited feedback period to the last sender [s] (at most 0.05).
-    substep_s : float
-        Largest integration step of the actuator dynamics [s].
-    power_up_s : float
-        Moog mode: time in POWER_UP before the MBC reaches IDLE [s].
-    """
-
-    timeout_s: float = field(default=0.2, metadata=spec("s", 0.01, 60.0))
-    ramp_speed: float = field(default=0.1, metadata=spec("m/s", 1e-3, 10.0))
-    servo_time_constant: float = field(default=0.02, metadata=spec("s", 1e-4, 1.0))
-    feedback_period_s: float = field(default=0.02, metadata=spec("s", 1e-3, 0.05))
-    substep_s: float = field(default=0.001, metadata=spec("s", 1e-5, 0.01))
-    power_up_s: float = field(default=0.5, metadata=spec("s", 0.0, 60.0))
-
-    def __post_init__(self) -> None:
-        check_fields(self, "mock_rig")
-
-
-class ActuatorSim:
-    """Six simulated actuators: ramps (engage, park) and a servo loop (tracking).
-
-    The servo is a first-order position loop with time constant ``servo_time_constant``,
-    capped by the speed limit and by the braking curve ``sqrt(2 a_max |e|)`` (so that the
-    acceleration limit causes no overshoot), with the acceleration limited to ``a_max``; the
-    lengths never leave the stroke.
-    """
-
-    def __init__(self, geometry: StewartGeometry, params: MockRigParams) -> None:
-        self.geometry = geometry
-        self.params = params
-        self.lengths = geometry.park_lengths.copy()
-        self.velocity = np.zeros(6)
-        self.target = self.lengths.copy()
-
-    def _ramp(self, goal: FloatArray, h: float) -> bool:
-        step = self.params.ramp_speed * h
-        d = goal - self.lengths
-        self.lengths = self.lengths + np.clip(d, -step, step)
-        return bool(np.all(np.abs(goal - self.lengths) < 1e-6))
-
-    def _servo(self, h: float) -> bool:
-        """One servo step of ``h`` [s]; True if the lag asked for more than the speed limit.
-
-        Scalar code: it runs once per integration sub-step (1 ms), on six values, in the
-        mock rig process that shares the machine with the service.
-        """
-        g = self.geometry
-        vmax, amax = g.max_velocity, g.max_acceleration
-        tau = self.params.servo_time_constant
-        lo, hi = g.stroke
-        dvmax = amax * h
-        cur = self.lengths.tolist()
-        vel = self.velocity.tolist()
-        tgt = self.target.tolist()
-        limited = False
-        for i in range(6):
-            err = tgt[i] - cur[i]
-            v_lag = err / tau
-            if abs(v_lag) > vmax:
-                limited = True
-            cap = min(vmax, math.sqrt(2.0 * amax * abs(err)))
-            v_des = min(max(v_lag, -cap), cap)
-            v = vel[i] + min(max(v_des - vel[i], -dvmax), dvmax)
-            vel[i] = v
-            cur[i] = min(max(cur[i] + v * h, lo), hi)
-        self.velocity = np.array(vel)
-        self.lengths = np.array(cur)
-        return limited
 
 
 class MockRig(ActuatorSim):

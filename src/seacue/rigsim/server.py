@@ -39,8 +39,9 @@ from seacue.link.registry import PROTOCOLS, rig_protocol
 from seacue.link.template import TemplateCodec, TemplateConfig
 from seacue.link.transport import SerialTransport, parse_url
 from seacue.platform.geometry import StewartGeometry
+from seacue.rigsim.actuators import MockRigParams
 from seacue.rigsim.moog import MoogMockRig
-from seacue.rigsim.native import MockRig, MockRigParams
+from seacue.rigsim.native import MockRig
 from seacue.rigsim.template import TemplateMockRig
 
 __all__ = ["MOCK_RIGS", "PROTOCOLS", "MockFrontEnd", "TelemetryWriter", "make_mock_rig", "serve"]

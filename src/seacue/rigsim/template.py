@@ -8,7 +8,7 @@ lengths (PARKED), as the idle timeouts of such controllers do. It sends nothing 
 controllers give no feedback, which is exactly what the service must then live without.
 
 One host at a time: the frame that starts the motion binds the controller to its sender;
-until it has been PARKED for :data:`~seacue.rigsim.native.SEQ_FORGET_PARKED_S`, datagrams
+until it has been PARKED for :data:`~seacue.rigsim.actuators.SEQ_FORGET_PARKED_S`, datagrams
 from any other sender are dropped unread (counted ``foreign_host``). Over a serial line there
 is one sender.
 
@@ -24,7 +24,7 @@ import numpy as np
 
 from seacue.link.template import TemplateCodec, TemplateDecoder
 from seacue.platform.geometry import StewartGeometry
-from seacue.rigsim.native import SEQ_FORGET_PARKED_S, ActuatorSim, MockRigParams
+from seacue.rigsim.actuators import SEQ_FORGET_PARKED_S, ActuatorSim, MockRigParams
 
 __all__ = ["TemplateMockRig"]
 

@@ -388,7 +388,7 @@ def rig_checks(
                         "would read the frames differently",
                     )
                 )
-        from seacue.rigsim.native import MockRigParams
+        from seacue.rigsim.actuators import MockRigParams
 
         params = MockRigParams(**rig.mock_rig)
         if cfg.dt >= params.timeout_s:

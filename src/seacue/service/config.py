@@ -227,7 +227,7 @@ class ServiceConfig:
     ------
     ConfigError
         On a value outside its range (naming ``service.KEY``), a ``mock_rig`` table that
-        :class:`~seacue.rigsim.native.MockRigParams` refuses, or a stroke margin that leaves
+        :class:`~seacue.rigsim.actuators.MockRigParams` refuses, or a stroke margin that leaves
         no stroke.
     """
 
@@ -242,7 +242,7 @@ class ServiceConfig:
     geometry: StewartGeometry = field(default_factory=StewartGeometry.default)
     moog: MoogConfig = field(default_factory=MoogConfig)
     template: TemplateConfig = field(default_factory=TemplateConfig)
-    #: ``[mock_rig]``: keyword arguments of :class:`~seacue.rigsim.native.MockRigParams`
+    #: ``[mock_rig]``: keyword arguments of :class:`~seacue.rigsim.actuators.MockRigParams`
     #: for ``seacue mock-rig --config`` (``seacue run`` ignores them).
     mock_rig: dict[str, Any] = field(default_factory=dict)
     link: LinkSettings = field(default_factory=LinkSettings)
@@ -255,7 +255,7 @@ class ServiceConfig:
     def __post_init__(self) -> None:
         check_fields(self, "service")
         if self.mock_rig:  # the mock rig's module only when a [mock_rig] table is given
-            from seacue.rigsim.native import MockRigParams
+            from seacue.rigsim.actuators import MockRigParams
 
             check_keys(self.mock_rig, MockRigParams.__dataclass_fields__, "mock_rig")
             MockRigParams(**self.mock_rig)  # checked, naming mock_rig.KEY
@@ -385,13 +385,13 @@ def _relative(path: str | None, origin: str) -> str | None:
 
 def parse_rig_tables(doc: dict[str, Any], f: str) -> dict[str, Any]:
     """The rig tables of a parsed document (each optional): ``geometry`` from ``[rig]``,
-    ``mock_rig`` (keyword arguments of :class:`~seacue.rigsim.native.MockRigParams`, checked),
+    ``mock_rig`` (keyword arguments of :class:`~seacue.rigsim.actuators.MockRigParams`, checked),
     ``moog`` and ``template``; ``f`` names the file in errors."""
     kw: dict[str, Any] = {}
     if "rig" in doc:
         kw["geometry"] = StewartGeometry.from_dict(_table(doc, "rig", f), f"{f}: rig")
     if "mock_rig" in doc:
-        from seacue.rigsim.native import MockRigParams
+        from seacue.rigsim.actuators import MockRigParams
 
         kw["mock_rig"] = kwargs_from_table(MockRigParams, doc["mock_rig"], f, "mock_rig")
     if "moog" in doc:

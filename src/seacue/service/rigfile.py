@@ -3,7 +3,7 @@
 A rig file is TOML with up to four tables, each optional:
 
 - ``[rig]``: the Stewart geometry (:meth:`StewartGeometry.from_dict`);
-- ``[mock_rig]``: the mock rig's behaviour (:class:`~seacue.rigsim.native.MockRigParams`);
+- ``[mock_rig]``: the mock rig's behaviour (:class:`~seacue.rigsim.actuators.MockRigParams`);
 - ``[moog]``: the Moog 6DOF2000E mapping (:meth:`MoogConfig.from_dict`);
 - ``[template]``: a template output (:meth:`TemplateConfig.from_dict`).
 
@@ -32,7 +32,7 @@ from seacue.link.template import TemplateConfig
 from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import condition_number
 from seacue.platform.workspace import Workspace
-from seacue.rigsim.native import MockRigParams
+from seacue.rigsim.actuators import MockRigParams
 from seacue.service.config import RIG_TABLES, TABLES, parse_config, parse_rig_tables
 
 __all__ = ["RigConfig", "load_rig_config", "rig_info"]
