@@ -1,6 +1,6 @@
 # seacue: two commands do all the set-up.
 #   make demo   create .venv if needed, install seacue, run the built-in demo
-#   make test   the same set-up, then the linters and the whole test suite
+#   make test   the same set-up, then the linters, the type checker and the whole test suite
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -23,6 +23,7 @@ demo: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks fuzz
 	$(BIN)/ruff format --check src tests benchmarks fuzz
+	$(BIN)/python -m mypy
 
 test: lint
 	$(BIN)/python -m pytest -q -m "not soak"

@@ -210,3 +210,15 @@ def test_missing_config_files_are_named(tmp_path, capsys):
         assert main(args) == 2, cmd
         err = capsys.readouterr().err
         assert "gone.toml" in err and "Traceback" not in err
+
+
+def test_mock_rig_protocol_choices_are_the_registry_names():
+    # The parser writes the names out (importing the registry would load every codec when the
+    # parser is built); they must stay the registry's.
+    from seacue.link.registry import PROTOCOLS
+
+    sub = next(
+        a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction)
+    ).choices["mock-rig"]
+    (action,) = [a for a in sub._actions if "--protocol" in a.option_strings]
+    assert tuple(action.choices) == PROTOCOLS

@@ -43,6 +43,8 @@ def add_parser(sub: SubParsers) -> None:
     p.add_argument("--port-file", metavar="FILE", help="write the bound port here once ready")
     p.add_argument(
         "--protocol",
+        # The registry's names, written out so that building the parser loads no codec
+        # (tests/test_cli.py checks that they are the same).
         choices=("native", "moog", "template"),
         help="what the rig speaks (default native, or link.protocol when --config is a "
         "service config)",

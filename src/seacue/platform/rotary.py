@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -124,8 +125,9 @@ class RotaryGeometry:
                     f"the legs give different neutral heights {np.round(h, 6).tolist()} m; "
                     "give home_height"
                 )
-            object.__setattr__(self, "home_height", float(h.mean()))
-        h0 = float(self.home_height)  # type: ignore[arg-type]
+            h0 = float(h.mean())
+        else:
+            h0 = float(self.home_height)
         if not (math.isfinite(h0) and h0 > 0.0):
             raise KinematicsError(f"home_height must be > 0 m, got {h0}")
         object.__setattr__(self, "home_height", h0)
@@ -153,7 +155,7 @@ class RotaryGeometry:
         q, single = _poses(pose)
         v = euler_to_matrix(q[:, 3:6]) @ self.platform_joints.T  # (n, 3, 6)
         t = q[:, 0:3].copy()
-        t[:, 2] -= self.home_height
+        t[:, 2] -= cast(float, self.home_height)  # always set by __post_init__
         v += t[:, :, None]
         v -= self.base_joints.T
         a, s = self.horn_length, self.rod_length
@@ -217,7 +219,7 @@ def servo_angles(geometry: RotaryGeometry, pose: ArrayLike) -> FloatArray:
                 f"out of range {geometry.angle_limits} rad"
             )
         return sol.angles
-    bad = np.flatnonzero(~sol.reachable)  # type: ignore[call-overload]
+    bad = np.flatnonzero(~sol.reachable)
     if bad.size:
         servos = [int(i) + 1 for i in np.flatnonzero(~sol.ok[bad[0]])]
         raise KinematicsError(

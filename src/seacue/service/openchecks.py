@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from seacue.errors import SeacueError
+from seacue.link.registry import rig_protocol
 from seacue.service.config import ServiceConfig
 
 __all__ = ["Finding", "open_checks"]
@@ -149,7 +150,7 @@ def _key_files(cfg: ServiceConfig) -> list[Finding]:
         (
             "link.key_file",
             getattr(cfg.link, "key_file", None),
-            cfg.link.protocol == "native",
+            rig_protocol(cfg.link.protocol).keyed,
             "link.protocol",
         ),
     ):

@@ -51,17 +51,18 @@ from collections.abc import Callable
 from types import TracebackType
 from typing import Any, Self
 
+import seacue.service.report as report
 from seacue.arrays import FloatArray
 from seacue.cueing.classical import ClassicalWashout
 from seacue.cueing.compiled import CompiledWashout, compiled_washout
 from seacue.errors import ConfigError
 from seacue.link.codec import Setpoint
+from seacue.link.registry import open_feedback_framer
 from seacue.link.session import Phase, RigSession
 from seacue.link.transport import RigTransport, open_transport
 from seacue.platform.chain import LimitChain
 from seacue.platform.gate import FollowingMonitor
 from seacue.platform.geometry import StewartGeometry
-from seacue.service import report
 from seacue.service.codecs import make_codec
 from seacue.service.config import ServiceConfig
 from seacue.service.cue import CueShaper
@@ -198,10 +199,8 @@ class ServiceRunner:
             raise
         # Native feedback over a serial line arrives as a byte stream, not datagrams.
         framer: Any = None
-        if cfg.link.protocol == "native" and cfg.link.url.startswith(("serial:", "loop:")):
-            from seacue.link.native import FEEDBACK_MAGIC, NativeStreamDecoder
-
-            framer = NativeStreamDecoder(FEEDBACK_MAGIC, getattr(self.codec, "key", None))
+        if cfg.link.url.startswith(("serial:", "loop:")):
+            framer = open_feedback_framer(cfg.link.protocol, getattr(self.codec, "key", None))
         self.feedback = RigFeedback(self.stats, framer)
         self.cue_shaper = CueShaper(cfg, self.stats, cue)
         self.stop = StopControl(cfg, self.stats)

@@ -68,7 +68,7 @@ def parse_sea(text: str) -> tuple[float, float, float]:
         vals = ()
     if len(vals) != 3:
         raise SeacueError(f"--sea must be 'hs,tp,heading' (three numbers), got {text!r}")
-    return vals  # type: ignore[return-value]
+    return vals
 
 
 def plot_track(run: ShipRun, length: float, path: str | Path) -> str:
