@@ -22,40 +22,33 @@ def add_parser(sub: SubParsers) -> None:
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--ship", default="kvlcc2-model", help="preset (default kvlcc2-model)")
     common.add_argument("--json", action="store_true", help="print one JSON object")
-    t = ssub.add_parser(
-        "turning",
-        parents=[common],
-        help="turning circle: advance, transfer, tactical and steady diameter, heel",
-        description="Turning circle from a straight course at the service speed and rate, with "
-        "the 4-DOF model (surge, sway, yaw, roll) unless --dof 3.",
-    )
-    t.add_argument("--rudder-deg", type=float, required=True, metavar="D", help="+ = starboard")
-    t.add_argument("--dt", type=float, metavar="S", help="step [s] (default L / U0 / 60)")
-    t.add_argument(
+    manoeuvre = argparse.ArgumentParser(add_help=False)
+    manoeuvre.add_argument("--dt", type=float, metavar="S", help="step [s] (default L / U0 / 60)")
+    manoeuvre.add_argument(
         "--dof",
         type=int,
         choices=(3, 4),
         default=4,
         help="model: 3 (surge, sway, yaw) or 4 (with roll; the default)",
     )
+    t = ssub.add_parser(
+        "turning",
+        parents=[common, manoeuvre],
+        help="turning circle: advance, transfer, tactical and steady diameter, heel",
+        description="Turning circle from a straight course at the service speed and rate, with "
+        "the 4-DOF model (surge, sway, yaw, roll) unless --dof 3.",
+    )
+    t.add_argument("--rudder-deg", type=float, required=True, metavar="D", help="+ = starboard")
     t.set_defaults(handler=_cmd_ship_turning)
     z = ssub.add_parser(
         "zigzag",
-        parents=[common],
+        parents=[common, manoeuvre],
         help="zig-zag A/R: overshoot angles and their times",
         description="Zig-zag manoeuvre, first to starboard, rudder reversed at +-A deg heading, "
         "with the 4-DOF model (surge, sway, yaw, roll) unless --dof 3.",
     )
     z.add_argument("--angle-deg", type=float, required=True, metavar="A", help="heading change")
     z.add_argument("--rudder-deg", type=float, metavar="R", help="rudder angle (default A)")
-    z.add_argument("--dt", type=float, metavar="S", help="step [s] (default L / U0 / 60)")
-    z.add_argument(
-        "--dof",
-        type=int,
-        choices=(3, 4),
-        default=4,
-        help="model: 3 (surge, sway, yaw) or 4 (with roll; the default)",
-    )
     z.set_defaults(handler=_cmd_ship_zigzag)
     s = ssub.add_parser(
         "simulate",
