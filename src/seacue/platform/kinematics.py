@@ -41,7 +41,7 @@ from scipy.linalg import lapack
 from seacue.arrays import FloatArray
 from seacue.errors import KinematicsError
 from seacue.platform.geometry import StewartGeometry
-from seacue.platform.legs import leg_lengths, leg_vectors
+from seacue.platform.legs import leg_lengths, leg_lengths_batch, leg_vectors
 
 #: Newton steps of one compiled call (seacue.platform.forward.STEPS).
 _FAST_STEPS = 3
@@ -103,14 +103,17 @@ def inverse_kinematics(geometry: StewartGeometry, pose: ArrayLike) -> FloatArray
 
     Notes
     -----
-    :func:`leg_lengths` is the formula: a single pose runs it on floats, a batch on the (n,)
-    columns of the poses with numpy.
+    :func:`~seacue.platform.legs.leg_vector` is the formula: a single pose runs it on floats
+    (:func:`~seacue.platform.legs.leg_lengths`), a batch once over all poses and legs with
+    numpy broadcasting (:func:`~seacue.platform.legs.leg_lengths_batch`).
     """
     q, single = _poses(pose)
     base, plat = _joints(geometry)
     if single:
         return np.array(leg_lengths(q[0].tolist(), base, plat, geometry.home_height))
-    return np.stack(leg_lengths(list(q.T), base, plat, geometry.home_height, np), axis=1)
+    return np.asarray(
+        leg_lengths_batch(q, geometry.base_joints, geometry.platform_joints, geometry.home_height)
+    )
 
 
 def _jacobian(a: FloatArray, v: FloatArray, lengths: FloatArray, euler: FloatArray) -> FloatArray:

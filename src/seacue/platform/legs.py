@@ -17,7 +17,7 @@ ones run on numpy arrays (batches of poses) with :data:`NUMPY_OPS`.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from types import SimpleNamespace
 from typing import Any
 
@@ -26,7 +26,15 @@ import numpy as np
 from seacue.compiled.ops import MATH_OPS
 from seacue.frames import euler_rotation
 
-__all__ = ["NUMPY_OPS", "leg_lengths", "leg_vectors", "rate_limit_step", "stroke_use"]
+__all__ = [
+    "NUMPY_OPS",
+    "leg_lengths",
+    "leg_lengths_batch",
+    "leg_vector",
+    "leg_vectors",
+    "rate_limit_step",
+    "stroke_use",
+]
 
 #: The operations these formulas use, on numpy arrays element by element (NaN propagates, as
 #: with ``max`` on floats).
@@ -35,27 +43,71 @@ NUMPY_OPS = SimpleNamespace(
 )
 
 
+def _dot3(row: Sequence[Any], joint: Sequence[Any]) -> Any:
+    return row[0] * joint[0] + row[1] * joint[1] + row[2] * joint[2]
+
+
+def leg_vector(
+    x: Any,
+    y: Any,
+    z: Any,
+    rot: Any,
+    joint_b: Sequence[Any],
+    joint_p: Any,
+    dot: Callable[[Any, Any], Any] = _dot3,
+) -> tuple[Any, Any, Any]:
+    """One leg vector ``v = [x, y, z] + R p - b`` [m] over any arithmetic: ``x, y, z`` the
+    translation with the home height taken off, ``rot`` the rows of ``R``
+    (:func:`~seacue.frames.euler_rotation`), ``joint_b`` and ``joint_p`` the two joints'
+    ``(x, y, z)``, ``dot(row, p)`` a row of ``R`` times ``p``.
+
+    The one definition of the inverse kinematics. Its operands are floats or CasADi
+    expressions for one leg, or numpy arrays for all legs of n poses at once
+    (:func:`leg_lengths_batch`: a row of ``R`` over n poses times the joints (3, 6) is one
+    matrix product).
+    """
+    r0, r1, r2 = rot
+    return (
+        x + dot(r0, joint_p) - joint_b[0],
+        y + dot(r1, joint_p) - joint_b[1],
+        z + dot(r2, joint_p) - joint_b[2],
+    )
+
+
 def leg_vectors(
     pose: Sequence[Any], base: Any, plat: Any, home_height: Any, ops: Any = MATH_OPS
 ) -> list[tuple[Any, Any, Any]]:
-    """The leg vectors ``v_i = [x, y, z - h] + R(roll, pitch, yaw) p_i - b_i`` over ``ops``.
-
-    The one definition of the inverse kinematics: ``pose`` is six values (floats, CasADi
-    expressions, or (n,) arrays with ``ops = numpy``), ``base`` and ``plat`` the joints as
-    six ``(x, y, z)`` rows [m] (numbers, or CasADi entries), ``home_height`` [m].
+    """The leg vectors ``v_i = [x, y, z - h] + R(roll, pitch, yaw) p_i - b_i`` over ``ops``
+    (:func:`leg_vector` for each leg): ``pose`` is six values (floats or CasADi
+    expressions), ``base`` and ``plat`` the joints as six ``(x, y, z)`` rows [m] (numbers, or
+    CasADi entries), ``home_height`` [m].
     """
+    rot = euler_rotation(pose[3], pose[4], pose[5], ops)
     x, y, z = pose[0], pose[1], pose[2] - home_height
-    r0, r1, r2 = euler_rotation(pose[3], pose[4], pose[5], ops)
-    out = []
-    for (bx, by, bz), (px, py, pz) in zip(base, plat, strict=True):
-        out.append(
-            (
-                x + (r0[0] * px + r0[1] * py + r0[2] * pz) - bx,
-                y + (r1[0] * px + r1[1] * py + r1[2] * pz) - by,
-                z + (r2[0] * px + r2[1] * py + r2[2] * pz) - bz,
-            )
-        )
-    return out
+    return [leg_vector(x, y, z, rot, b, p) for b, p in zip(base, plat, strict=True)]
+
+
+def _dot_rows(row: Sequence[Any], joints: Any) -> Any:
+    return np.column_stack(row) @ joints  # (n, 3) @ (3, 6)
+
+
+def leg_lengths_batch(
+    poses: Any, base_joints: Any, platform_joints: Any, home_height: float
+) -> Any:
+    """The lengths (n, 6) [m] of poses (n, 6): :func:`leg_vector` evaluated once with numpy,
+    the poses as (n, 1) columns against the joints (6, 3) as rows."""
+    q = np.asarray(poses, dtype=np.float64)
+    rot = euler_rotation(q[:, 3], q[:, 4], q[:, 5], np)
+    vx, vy, vz = leg_vector(
+        q[:, 0:1],
+        q[:, 1:2],
+        q[:, 2:3] - home_height,
+        rot,
+        base_joints.T,
+        platform_joints.T,
+        _dot_rows,
+    )
+    return np.sqrt(vx * vx + vy * vy + vz * vz)
 
 
 def leg_lengths(
