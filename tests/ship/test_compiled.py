@@ -12,7 +12,7 @@ from seacue.ship import codegen
 from seacue.ship.compiled import CompiledShip, reference_run
 from seacue.ship.dynamics import ModelConfig
 from seacue.ship.loads import DriftSeries
-from seacue.ship.presets import BULK_160, KVLCC2_MODEL
+from seacue.ship.presets import BULK_160, KVLCC2_MODEL, YACHT_12
 from seacue.ship.seakeeping import waves_as_arrays
 from seacue.ship.waves.components import WaveComponents
 
@@ -150,6 +150,42 @@ def test_one_library_for_every_step(monkeypatch):
     assert other.run(x0, u, p)[-1, i] == pytest.approx(50 / 73.0, rel=1e-12)
     # The symbolic step (for Jacobians) is built on first use, with dt as an input.
     assert other.functions.symbolic_step.n_in() == 4
+
+
+def test_one_library_for_every_ship(monkeypatch, tmp_path):
+    # The ship is a run-time input of the compiled code: a second ship of the same
+    # ModelConfig (a 12 m yacht after the 7 m KVLCC2 model) loads the library the first one
+    # compiled, in a fresh cache so that the first one must build it.
+    monkeypatch.setenv("SEACUE_CACHE_DIR", str(tmp_path))
+    calls = []
+    real = codegen.build_functions
+
+    def counted(*args, **kwargs):
+        calls.append(args[0].ship.name)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(codegen, "build_functions", counted)
+    cfg = ModelConfig(dof=4, wind=True)
+    ships = (KVLCC2_MODEL, YACHT_12)
+    engines = [CompiledShip(ship, cfg, 0.05, chunk=20) for ship in ships]
+    monkeypatch.undo()
+    assert calls == [KVLCC2_MODEL.name]
+    assert all(cs.compiled for cs in engines)
+    assert engines[0].functions.library == engines[1].functions.library
+    assert len(list(tmp_path.rglob("*.so"))) == 1
+    runs = []
+    for ship, cs in zip(ships, engines, strict=True):
+        p = cs.model.params(wind_speed=6.0, wind_from=0.4, current_n=0.03)
+        u = _controls(50, 25.0, ship.rps)  # two chunks and ten single steps
+        x0 = cs.model.initial_state()
+        x = cs.run(x0, u, p)
+        # Each ship's own plain reference, to compiler rounding (as above).
+        np.testing.assert_allclose(
+            x, reference_run(ship, cfg, 0.05, x0, u, p), rtol=1e-9, atol=1e-12
+        )
+        runs.append(x)
+    # The ships really differ (different speeds, turns and roll): not one ship twice.
+    assert abs(runs[0][-1, 0] - runs[1][-1, 0]) > 0.1
 
 
 def test_graph_sources_cover_the_modules_the_graph_is_written_in():

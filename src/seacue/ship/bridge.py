@@ -55,7 +55,8 @@ def specific_force_at(model: Any, x: Any, u: Any, p: Any, lever: Any) -> tuple[A
     model : ShipModel
         The equations.
     x, u, p : casadi.SX
-        State, input and parameter vectors.
+        State, input and full parameter vectors (the parameters and the ship vector,
+        :meth:`~seacue.ship.dynamics.ShipModel.full_params`).
     lever : casadi.SX
         The point, body FRD from midship on the waterline [m], shape (3,).
 
@@ -73,7 +74,7 @@ def specific_force_at(model: Any, x: Any, u: Any, p: Any, lever: Any) -> tuple[A
     ws = None
     if c.waves == "components":
         _, _, waves = model._unpack_params(p)
-        ws = model.static_response(x, x[i["t"]], waves, ops)
+        ws = model.static_response(x, x[i["t"]], waves, ops, p)
     elif c.waves == "sampled":
         ui = model.uidx
         ws = (u[ui["zeta_s"]], u[ui["theta_s"]], u[ui["phi_s"]])

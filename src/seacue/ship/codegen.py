@@ -3,26 +3,34 @@
 :func:`build_functions` writes the step of :class:`seacue.ship.dynamics.ShipModel` once as a
 CasADi SX graph (with common subexpressions eliminated) and derives from it
 
-- ``step(x, u, p, dt) -> x_next``: one RK4 step of length ``dt`` [s] (the symbolic Function,
-  with Jacobians for MPC),
-- ``chunk(x0, q, U) -> (X, Q)``: the step accumulated over ``chunk`` steps with
-  ``mapaccum`` (``U`` is ``(nu, chunk)``; ``q = [p; dt]``, the parameters and the step, is a
-  pass-through accumulator so that it is not repeated per step; ``Q`` need not be read),
-- ``batch(X0, Q, U) -> (X, Q)``: the step mapped over ``n_ships`` ships (each with its own
-  controls and ``q``), accumulated over ``chunk`` steps; compiled, the ships of a step
+- ``derive(s, dt) -> k``: the run constants ``k = [s; dt; h]`` of a ship and a step: the
+  ship vector ``s`` (:func:`seacue.ship.dynamics.ship_vector`), the step ``dt`` [s] and
+  every subexpression ``h`` of the model that depends on them alone (CasADi's
+  ``extract_parametric``: products of coefficients, ``rate * dt`` ...), computed once per
+  run instead of once per step,
+- ``step(x, u, p, k) -> x_next``: one RK4 step with the run constants ``k``,
+- ``chunk(x0, q, U) -> X``: the step over ``chunk`` steps, one after the other (``U`` is
+  ``(nu, chunk)``; ``q = [p; k]``, the parameters and the run constants, is read in place
+  by every step),
+- ``batch(X0, Q, U) -> X``: the step mapped over ``n_ships`` ships (each with its own
+  controls and ``q``), stepped over ``chunk`` steps; compiled, the ships of a step
   are shared among OpenMP threads (``map(n, "openmp")``, ``OMP_NUM_THREADS`` threads: on two
   cores an hour of 100 ships took 0.83-1.04 s against 1.63-1.67 s serially in one
   comparison here, with the same result bit for bit),
-- ``motion(x, u, p, lever) -> y``: ``y = (f, omega, euler, position)`` (12,), the specific
+- ``motion(x, u, p, k, lever) -> y``: ``y = (f, omega, euler, position)`` (12,), the specific
   force [m/s^2], angular velocity [rad/s] and Euler angles [rad] at a lever arm (body FRD
   from midship on the waterline) and the world position of that point, from the state and
   its time derivative (:mod:`seacue.ship.bridge`); ``motion_map`` is the same over
-  ``chunk`` samples.
+  ``chunk`` samples,
+- ``symbolic_step(x, u, [p; s], dt) -> x_next``: the step as the model writes it, with the
+  full parameters (:meth:`ShipModel.full_params`) and the step as inputs (SX, with
+  Jacobians for MPC; not compiled).
 
-The step ``dt`` is an input, not a constant of the code: one library serves every rate (a
-service at 73 Hz loads the library a 100 Hz run compiled). The ship's coefficients are still
-constants of the code (they shape the MMG and seakeeping formulas, which take plain floats),
-so each ship and model structure (:attr:`ModelConfig.key`, chunk, batch size) compiles once.
+The step ``dt`` and the ship are inputs, not constants of the code: one library serves
+every rate (a service at 73 Hz loads the library a 100 Hz run compiled) and every ship of the
+same structure (the ship vector holds the MMG, roll, seakeeping and wind coefficients and the
+values derived from them in numpy, such as the inverse mass matrix), so each model structure
+(:attr:`ModelConfig.key`, chunk, batch size) compiles once per machine.
 
 Numerical arrays are passed with CasADi's buffer interface (``Function.buffer``), which
 reads and writes numpy memory in place: a ``(nu, n)`` CasADi matrix is a C-ordered numpy
@@ -30,7 +38,7 @@ array of shape ``(n, nu)``, so time stays on axis 0.
 
 :func:`compile_functions` generates C for these with CasADi, compiles and caches it
 (:func:`seacue.compiled.cache.load_or_compile`: the system C compiler, a per-user cache named
-by the model's structure, the ship and a digest of the source files that write the graph, so
+by the model's structure and a digest of the source files that write the graph, so
 a cached model loads without building the graph, and each is compiled once per machine).
 Without a working compiler the symbolic Functions run in CasADi's virtual machine and a
 warning is logged.
@@ -83,14 +91,14 @@ class ModelFunctions:
 
     Attributes
     ----------
-    step, chunk, motion, motion_map, batch : casadi.Function
+    step, chunk, motion, motion_map, batch, derive : casadi.Function
         See the module notes; ``batch`` is ``None`` unless ``n_ships`` was given.
     chunk_size : int
         Steps per ``chunk`` call.
     compiled : bool
         True when the functions come from the compiled library.
     symbolic_step : casadi.Function
-        The SX step (for Jacobians), also when ``compiled`` is True.
+        The SX step ``(x, u, [p; s], dt)`` (for Jacobians), also when ``compiled`` is True.
     library : str or None
         Path of the shared library.
     """
@@ -100,6 +108,7 @@ class ModelFunctions:
     motion: Any
     motion_map: Any
     batch: Any
+    derive: Any
     chunk_size: int
     n_ships: int
     compiled: bool
@@ -120,18 +129,25 @@ def _map(f: Any, n: int, parallel: str) -> Any:
     return mapped
 
 
-FUNCTION_NAMES = ("seacue_step", "seacue_chunk", "seacue_motion", "seacue_motion_map")
+FUNCTION_NAMES = (
+    "seacue_step",
+    "seacue_chunk",
+    "seacue_motion",
+    "seacue_motion_map",
+    "seacue_derive",
+)
 
 
 def model_key(model: ShipModel, chunk: int, n_ships: int) -> str:
-    """What fixes the generated code of ``model``: structure, ship, sizes, graph source."""
+    """What fixes the generated code of ``model``: structure, sizes, graph source (not the
+    ship: its coefficients are a run-time input)."""
     return "|".join(
         [
             "ship",
             model.config.key,
             f"chunk{chunk}",
             f"ships{n_ships}",
-            repr(model.ship),
+            f"shipvec{model.n_ship}",
             source_digest(GRAPH_SOURCES),
         ]
     )
@@ -149,6 +165,28 @@ def _named(f: Any, name: str) -> Any:
     return ca.Function(name, ins, f.call(ins), f.name_in(), f.name_out())
 
 
+def _accumulate(f: Any, n: int, name: str) -> Any:
+    """``F(x0, q, U) -> X``: ``X[:, j] = f(X[:, j - 1], q, U[:, j])`` over ``n`` steps
+    (``X[:, -1] = x0``), the calls of ``f`` written out one after the other.
+
+    CasADi's ``mapaccum`` would need ``q`` (the parameters and the run constants, the same
+    in every step) as a second accumulator, copied from step to step; written out, every
+    call reads the one input ``q`` in place.
+    """
+    import casadi as ca
+
+    x0 = ca.MX.sym("x0", f.sparsity_in(0))
+    q = ca.MX.sym("q", f.sparsity_in(1))
+    width = f.size2_in(2)
+    uu = ca.MX.sym("U", f.size1_in(2), width * n)
+    xk = x0
+    xs = []
+    for j in range(n):
+        xk = f(xk, q, uu[:, j * width : (j + 1) * width])
+        xs.append(xk)
+    return ca.Function(name, [x0, q, uu], [ca.horzcat(*xs)], ["x0", "q", "U"], ["X"])
+
+
 def build_functions(
     model: ShipModel, chunk: int = 600, n_ships: int = 0, parallel: str = "serial"
 ) -> ModelFunctions:
@@ -157,45 +195,54 @@ def build_functions(
     import casadi as ca
 
     ops = CASADI_OPS
-    nx, nu, npar = model.nx, model.nu, model.config.n_params
+    nx, nu, npar, ns = model.nx, model.nu, model.config.n_params, model.n_ship
     x = ca.SX.sym("x", nx)
     u = ca.SX.sym("u", nu)
     p = ca.SX.sym("p", npar)
+    s = ca.SX.sym("s", ns)
+    pf = ca.vertcat(p, s)  # the full parameters [p; s] the model formulas read
     dt: Any = ca.SX.sym("dt")  # the step is a symbol: ShipModel.step is written over ops
-    nxt = ca.cse(ca.vertcat(*model.step(x, u, p, dt, ops)))
-    step = ca.Function("seacue_step", [x, u, p, dt], [nxt], ["x", "u", "p", "dt"], ["x_next"])
-    # The parameters and the step ride along as a second accumulator, so that they are not
-    # repeated per step in the chunked functions (their stacked copy is an output nobody
-    # reads).
-    q = ca.vertcat(p, dt)  # SX: a stack of symbols is a valid Function input
-    aug = ca.Function("seacue_step_aug", [x, q, u], [nxt, q])
-    acc = _named(aug.mapaccum("seacue_chunk", chunk, [0, 1], [0, 1]), "seacue_chunk")
+    nxt = ca.cse(ca.vertcat(*model.step(x, u, pf, dt, ops)))
+    sym_step = ca.Function(
+        "seacue_symbolic_step", [x, u, pf, dt], [nxt], ["x", "u", "p", "dt"], ["x_next"]
+    )
     lever = ca.SX.sym("lever", 3)
-    outs = specific_force_at(model, x, u, p, lever)
+    y = ca.cse(ca.vertcat(*specific_force_at(model, x, u, pf, lever)))
+    # What depends on the ship and the step alone is computed once per run, not per step:
+    # the run constants k = [the entries of s and dt the step reads directly; h(s, dt)]
+    # (CasADi's extract_parametric). They ride along with the parameters in every step of a
+    # chunk, so the entries nothing reads are left out.
+    sd = ca.vertcat(s, dt)
+    both, hsym, hexpr = ca.extract_parametric(ca.vertcat(nxt, y), sd)
+    read = [e for e in ca.vertsplit(sd) if ca.depends_on(both, e)]
+    k = ca.vertcat(*read, *hsym)
+    derive = ca.Function("seacue_derive", [s, dt], [ca.vertcat(*read, *hexpr)], ["s", "dt"], ["k"])
+    nxt_k, y_k = both[:nx], both[nx:]
+    step = ca.Function("seacue_step", [x, u, p, k], [nxt_k], ["x", "u", "p", "k"], ["x_next"])
+    q = ca.vertcat(p, k)  # SX: a stack of symbols is a valid Function input
+    aug = ca.Function("seacue_step_q", [x, q, u], [nxt_k])
+    acc = _accumulate(aug, chunk, "seacue_chunk")
     motion = ca.Function(
-        "seacue_motion",
-        [x, u, p, lever],
-        [ca.cse(ca.vertcat(*outs))],
-        ["x", "u", "p", "lever"],
-        ["y"],
+        "seacue_motion", [x, u, p, k, lever], [y_k], ["x", "u", "p", "k", "lever"], ["y"]
     )
     motion_map = _named(
-        motion.map("seacue_motion_map", "serial", chunk, [2, 3], []), "seacue_motion_map"
+        motion.map("seacue_motion_map", "serial", chunk, [2, 3, 4], []), "seacue_motion_map"
     )
     batch = None
     if n_ships > 0:
         mapped = _map(aug, n_ships, parallel if n_ships > 1 else "serial")
-        batch = _named(mapped.mapaccum("seacue_batch", chunk, [0, 1], [0, 1]), "seacue_batch")
+        batch = _accumulate(mapped, chunk, "seacue_batch")
     return ModelFunctions(
         step=step,
         chunk=acc,
         motion=motion,
         motion_map=motion_map,
         batch=batch,
+        derive=derive,
         chunk_size=chunk,
         n_ships=n_ships,
         compiled=False,
-        symbolic_step=step,
+        symbolic_step=sym_step,
     )
 
 
@@ -212,7 +259,7 @@ def compile_functions(model: ShipModel, chunk: int = 600, n_ships: int = 0) -> M
     def build() -> list[Any]:
         sym = build_functions(model, chunk, n_ships, "openmp" if omp else "serial")
         built_sym.append(sym)
-        funcs = [sym.step, sym.chunk, sym.motion, sym.motion_map]
+        funcs = [sym.step, sym.chunk, sym.motion, sym.motion_map, sym.derive]
         return funcs if sym.batch is None else [*funcs, sym.batch]
 
     built = load_or_compile(
@@ -229,11 +276,12 @@ def compile_functions(model: ShipModel, chunk: int = 600, n_ships: int = 0) -> M
         chunk=ext[1],
         motion=ext[2],
         motion_map=ext[3],
-        batch=ext[4] if len(ext) > 4 else None,
+        derive=ext[4],
+        batch=ext[5] if len(ext) > 5 else None,
         chunk_size=chunk,
         n_ships=n_ships,
         compiled=True,
-        symbolic_step=_LazyStep(model, chunk, built_sym[0].step if built_sym else None),
+        symbolic_step=_LazyStep(model, chunk, built_sym[0].symbolic_step if built_sym else None),
         library=lib,
     )
 
@@ -249,7 +297,7 @@ class _LazyStep:
 
     def _get(self) -> Any:
         if self._step is None:
-            self._step = build_functions(self._model, self._chunk).step
+            self._step = build_functions(self._model, self._chunk).symbolic_step
         return self._step
 
     def __getattr__(self, name: str) -> Any:

@@ -52,8 +52,10 @@ class _Call:
 class CompiledShip:
     """The compiled model of one ship configuration, run at a fixed step.
 
-    The step is an input of the compiled code (:mod:`seacue.ship.codegen`), so another
-    ``dt`` uses the same cached library.
+    The step and the ship are inputs of the compiled code (:mod:`seacue.ship.codegen`), so
+    another ``dt`` or another ship of the same ``config`` uses the same cached library; the
+    parameters ``p`` of the methods are those of :meth:`ShipModel.params`, and the run
+    constants of the ship and the step (``derive``) are appended here.
 
     Parameters
     ----------
@@ -107,28 +109,32 @@ class CompiledShip:
         self.n_ships = n_ships
         self._x = np.zeros(nx)
         self._u = np.zeros(nu)
-        # q = [p; dt], the chunk's pass-through input; p and dt are views of it.
-        self._q = np.zeros(npar + 1)
-        self._q[npar] = self.dt
+        # q = [p; k], the chunk's pass-through input: the parameters and the run constants
+        # k = [s; dt; h] of this ship and step (codegen.build_functions); p and k are views.
+        f = self.functions
+        k = np.asarray(f.derive(self.model.ship_values, self.dt), dtype=np.float64).ravel()
+        self._q = np.zeros(npar + k.size)
+        self._q[npar:] = k
         self._p = self._q[:npar]
-        self._dt = self._q[npar:]
+        self._k = self._q[npar:]
         self._xn = np.zeros(nx)
         self._lever = np.zeros(3)
         self._y = np.zeros(12)
-        f = self.functions
-        self._step = _Call(f.step, [self._x, self._u, self._p, self._dt], [self._xn])
-        self._motion = _Call(f.motion, [self._x, self._u, self._p, self._lever], [self._y])
+        self._step = _Call(f.step, [self._x, self._u, self._p, self._k], [self._xn])
+        self._motion = _Call(f.motion, [self._x, self._u, self._p, self._k, self._lever], [self._y])
         self._cu = np.zeros((chunk, nu))
         self._cx = np.zeros((chunk, nx))
         self._chunk = _Call(f.chunk, [self._x, self._q, self._cu], [self._cx])
         self._mx = np.zeros((chunk, nx))
         self._mu = np.zeros((chunk, nu))
         self._my = np.zeros((chunk, 12))
-        self._mmap = _Call(f.motion_map, [self._mx, self._mu, self._p, self._lever], [self._my])
+        self._mmap = _Call(
+            f.motion_map, [self._mx, self._mu, self._p, self._k, self._lever], [self._my]
+        )
         if n_ships > 0:
             self._bx0 = np.zeros((n_ships, nx))
-            self._bp = np.zeros((n_ships, npar + 1))  # rows [p; dt]
-            self._bp[:, npar] = self.dt
+            self._bp = np.zeros((n_ships, npar + k.size))  # rows [p; k]
+            self._bp[:, npar:] = k
             self._bu = np.zeros((chunk, n_ships, nu))
             self._bx = np.zeros((chunk, n_ships, nx))
             self._batch = _Call(f.batch, [self._bx0, self._bp, self._bu], [self._bx])

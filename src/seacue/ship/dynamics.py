@@ -77,19 +77,21 @@ T. I. Fossen, *Handbook of Marine Craft Hydrodynamics and Motion Control*, 2nd e
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, is_dataclass
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
 
+from seacue.arrays import FloatArray
 from seacue.errors import SeacueError
 from seacue.frames import G
-from seacue.ship.loads import DriftSeries, wind_loads
+from seacue.ship.loads import WIND_NODE_USED, DriftSeries, isherwood_coefficients, wind_loads
 from seacue.ship.mmg import mmg_forces
 from seacue.ship.presets import ShipParams
 from seacue.ship.seakeeping import component_static_response, heave_pitch_coefficients
 
-__all__ = ["ModelConfig", "ShipModel", "euler_rates"]
+__all__ = ["ModelConfig", "ShipModel", "euler_rates", "ship_vector"]
 
 ENV_NAMES = ("wind_speed", "wind_from", "current_n", "current_e")
 CONTROL_NAMES = ("delta_cmd", "n_p", "zz_rudder", "zz_angle", "psi_ref")
@@ -169,6 +171,10 @@ class ModelConfig:
 class ShipModel:
     """The equations of one ship, written once for plain floats and for CasADi.
 
+    The formulas read the ship's coefficients from :meth:`ship_view`: floats for the plain
+    reference, symbols of the ship vector (:func:`ship_vector`) in the CasADi graph, so the
+    compiled code serves every ship of the same :class:`ModelConfig`.
+
     Parameters
     ----------
     ship : ShipParams
@@ -198,6 +204,12 @@ class ShipModel:
             self.hp = heave_pitch_coefficients(
                 ship.length, ship.beam, ship.mass, ship.rho, ship.seakeeping, bg
             )
+        self.ship_names, values = ship_vector(self)
+        #: The ship vector (:func:`ship_vector`), the tail of the full parameters of the
+        #: formulas (:meth:`full_params`); the compiled code takes it as a run-time input.
+        self.ship_values = np.array(values, dtype=np.float64)
+        self.n_ship = len(values)
+        self._float_ship = _ShipView(self.ship_names, values, config)
 
     @property
     def nx(self) -> int:
@@ -239,6 +251,19 @@ class ShipModel:
             parts += [np.asarray(waves[k], dtype=np.float64) for k in WAVE_KEYS]
         return np.concatenate(parts)
 
+    def full_params(self, p: Any) -> FloatArray:
+        """``[p; ship vector]``: the parameter input of the step and motion Functions."""
+        return np.concatenate([np.asarray(p, dtype=np.float64), self.ship_values])
+
+    def ship_view(self, p: Any) -> Any:
+        """The ship's coefficients as attributes: in the CasADi graph the symbols at the tail
+        of the full parameter vector ``p`` (:meth:`full_params`); for plain numbers (a list,
+        tuple or array ``p``, with or without the tail) the floats of this model's ship."""
+        if isinstance(p, (list, tuple, np.ndarray)):
+            return self._float_ship
+        off = self.config.n_params
+        return _ShipView(self.ship_names, [p[off + k] for k in range(self.n_ship)], self.config)
+
     def _unpack_params(self, p: Any) -> tuple[Any, Any, Any]:
         c = self.config
         env = [p[i] for i in range(4)]
@@ -259,11 +284,14 @@ class ShipModel:
 
     # --- the right-hand side --------------------------------------------------------------
 
-    def static_response(self, x: Any, t: Any, waves: Any, ops: Any) -> tuple[Any, Any, Any]:
-        """Quasi-static wave response at time ``t`` for state ``x`` (components mode)."""
+    def static_response(
+        self, x: Any, t: Any, waves: Any, ops: Any, p: Any = ()
+    ) -> tuple[Any, Any, Any]:
+        """Quasi-static wave response at time ``t`` for state ``x`` (components mode); ``p``
+        is the full parameter vector (:meth:`full_params`), for the ship's length and beam."""
         i = self.idx
         psi = x[i["psi"]]
-        s = self.ship
+        s = self.ship_view(p)
         return component_static_response(
             t, x[i["x"]], x[i["y"]], ops.cos(psi), ops.sin(psi), waves, s.length, s.beam, ops
         )
@@ -278,12 +306,13 @@ class ShipModel:
         sin phi[, cos theta, sin theta])`` (the step computes them without calling the
         trigonometric functions).
         """
-        s, c, i = self.ship, self.config, self.idx
+        c, i = self.config, self.idx
+        s = self.ship_view(p)
         env, drift, _ = self._unpack_params(p)
         uu, vv, rr, psi = x[i["u"]], x[i["v"]], x[i["r"]], x[i["psi"]]
         n_p = u[self.uidx["n_p"]]
         m = s.mass
-        a = s.added()
+        a = s.added
         fx, fy, fn, y_r = mmg_forces(
             uu,
             vv,
@@ -323,7 +352,7 @@ class ShipModel:
             we = -env[0] * ops.sin(env[1]) - cur_e
             ua = cpsi * wn + spsi * we - uu
             va = -spsi * wn + cpsi * we - vv * cphi
-            wx, wy, wnz, wk = wind_loads(ua, va, s.windage, s.beam, ops)
+            wx, wy, wnz, wk = wind_loads(ua, va, s.windage, s.beam, ops, s.wind_nodes)
             fx, fy, fn = fx + wx, fy + wy, fn + wnz
             k_ext = k_ext + wk
         if drift is not None:
@@ -344,15 +373,16 @@ class ShipModel:
                 -zh * y_hull
                 - zr * y_r
                 + (zh * a["m_x"] + m * zg) * uu * rr
-                - self.b44 * pp
+                - s.b44 * pp
                 - s.rho * G * s.displacement * gz
                 + k_ext
             )
             if ws is not None:
                 f_k = f_k + s.c44 * ws[2]
             forces = [f_x, f_y, f_k, f_n]
-        mi = self.minv
-        acc = [sum(mi[r_, k] * forces[k] for k in range(len(forces))) for r_ in range(len(forces))]
+        mi = s.minv  # the structurally non-zero entries of the inverse mass matrix
+        nf = len(forces)
+        acc = [sum(mi[r_, k] * forces[k] for k in range(nf) if (r_, k) in mi) for r_ in range(nf)]
         vd = [
             uu * cpsi - vv * cphi * spsi + cur_n,
             uu * spsi + vv * cphi * cpsi + cur_e,
@@ -370,7 +400,7 @@ class ShipModel:
             phi_dot, psi_dot = euler_rates(pp, rr, cphi, sphi)
         out = [acc[0], acc[1], acc[2], acc[3], vd[0], vd[1], phi_dot, psi_dot]
         if c.dof == 6:
-            hp = self.hp
+            hp = s.hp
             zeta, zd = x[i["zeta"]], x[i["zeta_dot"]]
             zs = 0.0 if ws is None else ws[0]
             ts = 0.0 if ws is None else ws[1]
@@ -385,7 +415,7 @@ class ShipModel:
     def step(self, x: Any, u: Any, p: Any, dt: float, ops: Any) -> list[Any]:
         """One RK4 step of length ``dt`` [s]: the next state (see module notes)."""
         c, i, ui = self.config, self.idx, self.uidx
-        ru = self.ship.rudder
+        ru = self.ship_view(p).rudder
         nc = self.nx - 3  # continuous states
         delta0 = x[i["delta"]]
         zz = x[i["zz"]]
@@ -398,7 +428,7 @@ class ShipModel:
             d0 = self.rhs(x, delta0, u, p, None, ops)
             for name in ("x", "y", "psi"):
                 xm[i[name]] = x[i[name]] + 0.5 * dt * d0[i[name]]
-            ws = self.static_response(xm, t + 0.5 * dt, waves, ops)
+            ws = self.static_response(xm, t + 0.5 * dt, waves, ops, p)
         elif c.waves == "sampled":
             ws = (u[ui["zeta_s"]], u[ui["theta_s"]], u[ui["phi_s"]])
         xc = [x[k] for k in range(nc)]
@@ -559,3 +589,98 @@ def _drift_eval(drift: tuple[list[list[Any]], list[list[Any]]], c: Any, s: Any) 
             out[i] = out[i] + pp[k][i] * ck + qq[k][i] * sk
         ck, sk = ck * c - sk * s, sk * c + ck * s
     return out
+
+
+def _minv_used(i: int, k: int) -> bool:
+    """Whether entry ``(i, k)`` of the inverse mass matrix can be non-zero: surge (row and
+    column 0) is decoupled from the other rows in the 3- and 4-DOF mass matrices."""
+    return (i == 0) == (k == 0)
+
+
+def ship_vector(model: ShipModel) -> tuple[list[str], list[float]]:
+    """The ship of ``model`` as a flat vector of numbers: names and values in a fixed order.
+
+    First every number of :class:`~seacue.ship.presets.ShipParams` in the order of its
+    dataclass fields, with the nested groups (``hull``, ``propeller``, ``rudder``, ``roll``,
+    ``seakeeping``, ``windage``) flattened in their own field order (``"hull.X_vv"``);
+    optional fields (``None`` allowed) are left out, their effect is in the derived values.
+    Then the values that ``model`` derived from them in numpy: mass, dimensional added
+    masses, ``z_G``, ``z_H``, ``z_R``, ``BM``, ``C_44``, the structurally non-zero entries of
+    the inverse mass matrix, and by configuration ``B_44`` (4- and 6-DOF), the heave-pitch
+    coefficients (6-DOF) and the Isherwood table (wind). The names depend only on the
+    model's :class:`ModelConfig`, so the compiled code takes the vector as a run-time input
+    and serves every ship.
+    """
+    ship, config = model.ship, model.config
+    names: list[str] = []
+    values: list[float] = []
+
+    def put(name: str, value: Any) -> None:
+        names.append(name)
+        values.append(float(value))
+
+    for f in fields(ship):
+        v = getattr(ship, f.name)
+        if is_dataclass(v):
+            for g in fields(v):
+                if g.type in ("float", "int"):
+                    put(f"{f.name}.{g.name}", getattr(v, g.name))
+        elif f.type in ("float", "int"):
+            put(f.name, v)
+    a = ship.added()
+    for n, val in (
+        ("mass", ship.mass),
+        ("added.m_x", a["m_x"]),
+        ("added.m_y", a["m_y"]),
+        ("z_g", ship.z_g),
+        ("z_h", ship.z_h),
+        ("z_r", ship.z_r),
+        ("bm", ship.bm),
+        ("c44", ship.c44),
+    ):
+        put(n, val)
+    nm = model.minv.shape[0]
+    for r in range(nm):
+        for k in range(nm):
+            if _minv_used(r, k):
+                put(f"minv.{r}.{k}", model.minv[r, k])
+    if config.dof >= 4:
+        put("b44", model.b44)
+    if config.dof == 6:
+        for key in HP_KEYS:
+            put(f"hp.{key}", model.hp[key])
+    if config.wind:
+        nodes = isherwood_coefficients(ship.windage, ship.beam)
+        for r, k in zip(*np.nonzero(WIND_NODE_USED), strict=True):
+            put(f"wind_nodes.{r}.{k}", nodes[r, k])
+    return names, values
+
+
+HP_KEYS = ("m33", "c33", "b33", "m55", "c55", "b55")
+
+
+class _ShipView:
+    """The ship vector as attributes shaped like :class:`ShipParams` (``view.hull.X_vv``,
+    ``view.mass``, ``view.added["m_x"]``, ``view.minv[i, k]`` ...), its entries floats or
+    CasADi symbols."""
+
+    def __init__(self, names: list[str], values: list[Any], config: ModelConfig) -> None:
+        groups: dict[str, dict[str, Any]] = {}
+        minv: dict[tuple[int, int], Any] = {}
+        nodes = [[0.0, 0.0, 0.0] for _ in range(WIND_NODE_USED.shape[0])]
+        for name, val in zip(names, values, strict=True):
+            head, _, rest = name.partition(".")
+            if head == "minv":
+                r, k = rest.split(".")
+                minv[int(r), int(k)] = val
+            elif head == "wind_nodes":
+                r, k = rest.split(".")
+                nodes[int(r)][int(k)] = val
+            elif rest:
+                groups.setdefault(head, {})[rest] = val
+            else:
+                setattr(self, head, val)
+        for head, d in groups.items():
+            setattr(self, head, d if head in ("added", "hp") else SimpleNamespace(**d))
+        self.minv = minv
+        self.wind_nodes = nodes if config.wind else None

@@ -241,14 +241,35 @@ def wind_coefficients(gamma: ArrayLike, w: Windage, beam: float) -> FloatArray:
     return np.stack([-vals[..., 0], -s * vals[..., 1], -s * vals[..., 2]], -1)
 
 
-def wind_loads(u_a: Any, v_a: Any, w: Windage, beam: float, ops: Any) -> tuple[Any, Any, Any, Any]:
+#: Which nodes of the ``(19, 3)`` Isherwood table can be non-zero for some ship (the rows of
+#: the regression that are not all zero): the structure of :func:`wind_loads`.
+WIND_NODE_USED = np.column_stack(
+    [
+        (ISHERWOOD_CX != 0.0).any(axis=1),
+        (ISHERWOOD_CY != 0.0).any(axis=1),
+        (ISHERWOOD_CN != 0.0).any(axis=1),
+    ]
+)
+
+
+def wind_loads(
+    u_a: Any, v_a: Any, w: Any, beam: Any, ops: Any, nodes: Any = None
+) -> tuple[Any, Any, Any, Any]:
     """Wind force and moments from the apparent air velocity ``(u_a, v_a)`` [m/s] in body axes.
 
     ``(u_a, v_a)`` is the velocity of the air relative to the ship (a head wind has
     ``u_a < 0``). Returns ``(X [N], Y [N], N [N m], K [N m])``. The table is interpolated
     by a sum of hat functions (exactly linear interpolation, branch-free for CasADi).
+    ``w`` is a :class:`Windage` (or any object with its attributes, floats or CasADi
+    symbols); ``nodes`` is its table :func:`isherwood_coefficients` ``(19, 3)`` if the caller
+    has it (as numbers or symbols): then the nodes of :data:`WIND_NODE_USED` are summed
+    whatever their value, so that the structure does not depend on the ship.
     """
-    nodes = isherwood_coefficients(w, beam)
+    if nodes is None:
+        nodes = isherwood_coefficients(w, beam)
+        used = nodes != 0.0
+    else:
+        used = WIND_NODE_USED
     gamma = ops.atan2(-v_a, -u_a)
     s = ops.if_else(gamma >= 0.0, 1.0, -1.0)
     a_deg = ops.fabs(gamma) * (180.0 / math.pi)
@@ -257,12 +278,12 @@ def wind_loads(u_a: Any, v_a: Any, w: Windage, beam: float, ops: Any) -> tuple[A
     cn = 0.0
     for i, ang in enumerate(_ANGLES_DEG):
         hat = ops.fmax(0.0, 1.0 - ops.fabs(a_deg - ang) / 10.0)
-        if nodes[i, 0] != 0.0:
-            cx = cx + nodes[i, 0] * hat
-        if nodes[i, 1] != 0.0:
-            cy = cy + nodes[i, 1] * hat
-        if nodes[i, 2] != 0.0:
-            cn = cn + nodes[i, 2] * hat
+        if used[i, 0]:
+            cx = cx + nodes[i][0] * hat
+        if used[i, 1]:
+            cy = cy + nodes[i][1] * hat
+        if used[i, 2]:
+            cn = cn + nodes[i][2] * hat
     q = 0.5 * w.rho_air * (u_a * u_a + v_a * v_a)
     x = -q * w.frontal_area * cx
     y = -s * q * w.lateral_area * cy

@@ -231,7 +231,7 @@ class RudderParams:
             raise SeacueError(f"RudderParams.kappa must be in [0, 1], got {self.kappa}")
 
 
-def propeller_wake_factor(beta_p: Any, prop: PropellerParams, ops: Any = MATH_OPS) -> Any:
+def propeller_wake_factor(beta_p: Any, prop: Any, ops: Any = MATH_OPS) -> Any:
     """``1 - w_P = (1 - w_P0) [1 + (1 - exp(-C1 |beta_P|)) (C2 - 1)]`` (eq. 16) [-].
 
     ``C2`` is ``C2_plus`` for ``beta_P > 0`` and ``C2_minus`` otherwise.
@@ -247,12 +247,12 @@ def mmg_forces(
     delta: Any,
     n_p: Any,
     *,
-    length: float,
-    draught: float,
-    rho: float,
-    hull: HullCoefficients,
-    prop: PropellerParams,
-    rudder: RudderParams,
+    length: Any,
+    draught: Any,
+    rho: Any,
+    hull: Any,
+    prop: Any,
+    rudder: Any,
     ops: Any = MATH_OPS,
     sin_delta: Any = None,
     cos_delta: Any = None,
@@ -267,10 +267,11 @@ def mmg_forces(
         Rudder angle [rad].
     n_p : float or casadi.SX
         Propeller revolutions [1/s], >= 0.
-    length, draught, rho : float
+    length, draught, rho : float or casadi.SX
         ``L_pp`` [m], draught ``d`` [m], water density [kg/m^3].
     hull, prop, rudder : HullCoefficients, PropellerParams, RudderParams
-        The coefficient sets.
+        The coefficient sets (or objects with their attributes as CasADi symbols: the
+        compiled model takes the ship as a run-time input).
     ops : namespace
         :data:`MATH_OPS` or :data:`CASADI_OPS`.
     sin_delta, cos_delta : float or casadi.SX, optional
@@ -289,7 +290,7 @@ def mmg_forces(
     """
     L, d = length, draught
     h, p, ru = hull, prop, rudder
-    u_floor = 1e-4 * math.sqrt(G * L)
+    u_floor = 1e-4 * ops.sqrt(G * L)
     U2 = u * u + v * v
     U = ops.sqrt(U2 + u_floor * u_floor)
     vd = v / U
