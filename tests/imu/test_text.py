@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from seacue.errors import MotionDataError
+from seacue.imu import read_imu_log
 from seacue.imu.readers import FORMATS, detect_format, imu_info
 from seacue.motion import VehicleMotion
-from seacue.imu import read_imu_log
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 G = 9.80665
