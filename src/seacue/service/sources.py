@@ -149,7 +149,7 @@ class ShipSource(_Status):
         from seacue.ship.simulation import ShipSimulation
 
         settings = settings if settings is not None else _default_settings()
-        log.info("building the ship model (compiled once per machine, then cached)")
+        log.debug("building the ship model")
         self.sim = ShipSimulation(scenario, dt)
         self.finished = False
         self.samples = 0
