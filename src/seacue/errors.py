@@ -22,12 +22,12 @@ class ProtocolError(SeacueError):
     or a setpoint cannot be encoded (outside what the protocol carries).
 
     ``reason`` is a short word for counters (``size``, ``crc``, ``envelope``, ``stroke``,
-    ...): given, or the start of the message up to its first colon.
+    ...), given by whoever raises it: the message is for people and is never parsed.
     """
 
-    def __init__(self, message: str, reason: str | None = None) -> None:
+    def __init__(self, message: str, *, reason: str) -> None:
         super().__init__(message)
-        self.reason = reason if reason is not None else message.split(":", 1)[0]
+        self.reason = reason
 
 
 class KinematicsError(SeacueError):

@@ -117,7 +117,9 @@ def encode_motion(
     """
     vals = [float(v) for part in (f, omega, euler) for v in part]
     if len(vals) != 9 or not all(math.isfinite(v) and abs(v) < 3e38 for v in vals):
-        raise ProtocolError(f"motion values must be nine finite float32 numbers, got {vals}")
+        raise ProtocolError(
+            f"motion values must be nine finite float32 numbers, got {vals}", reason="values"
+        )
     magic = MOTION_MAGIC if key is None else MOTION_MAGIC_V2
     body = _BODY.pack(magic, seq & 0xFFFFFFFF, t_us, *vals)
     return seal_crc(body) if key is None else seal_mac(body, key)
@@ -129,16 +131,19 @@ def decode_motion(data: bytes, key: bytes | None = None) -> MotionMessage:
     if key is None:
         if data[0:4] == MOTION_MAGIC_V2:
             raise ProtocolError(
-                "magic: a keyed SQM2 frame, but no source.udp.key_file is set to check it"
+                "magic: a keyed SQM2 frame, but no source.udp.key_file is set to check it",
+                reason="magic",
             )
         check_frame(data, MOTION_SIZE, MOTION_MAGIC)
     else:
         if data[0:4] == MOTION_MAGIC:
-            raise ProtocolError("unkeyed: an SQM1 frame, but source.udp.key_file requires SQM2")
+            raise ProtocolError(
+                "unkeyed: an SQM1 frame, but source.udp.key_file requires SQM2", reason="unkeyed"
+            )
         check_mac_frame(data, MOTION_SIZE_V2, MOTION_MAGIC_V2, key)
     _, seq, t_us, *v = _BODY.unpack_from(data, 0)
     if not all(math.isfinite(x) for x in v):
-        raise ProtocolError(f"nonfinite: values {v}")
+        raise ProtocolError(f"nonfinite: values {v}", reason="nonfinite")
     a = np.array(v, dtype=np.float64)
     return MotionMessage(seq, t_us or None, a[0:3], a[3:6], a[6:9])
 
@@ -166,7 +171,8 @@ def encode_json_motion(
 def _parse_int(text: str) -> int:
     if len(text.lstrip("-")) > JSON_MAX_DIGITS:
         raise ProtocolError(
-            f"json: integer with {len(text.lstrip('-'))} digits (at most {JSON_MAX_DIGITS})"
+            f"json: integer with {len(text.lstrip('-'))} digits (at most {JSON_MAX_DIGITS})",
+            reason="json",
         )
     return int(text)
 
@@ -174,40 +180,47 @@ def _parse_int(text: str) -> int:
 def _parse_float(text: str) -> float:
     x = float(text)
     if not math.isfinite(x):
-        raise ProtocolError(f"json: number {text[:24]} out of the float range")
+        raise ProtocolError(f"json: number {text[:24]} out of the float range", reason="json")
     return x
 
 
 def _parse_constant(text: str) -> float:
-    raise ProtocolError(f"nonfinite: {text} is not a finite number")
+    raise ProtocolError(f"nonfinite: {text} is not a finite number", reason="nonfinite")
 
 
 def _triple(obj: dict, key: str) -> FloatArray:
     v = obj.get(key)
     if not isinstance(v, list) or len(v) != 3:
-        raise ProtocolError(f"json: {key!r} must be a list of three numbers, got {v!r:.60}")
+        raise ProtocolError(
+            f"json: {key!r} must be a list of three numbers, got {v!r:.60}", reason="json"
+        )
     out = []
     for x in v:
         if isinstance(x, bool) or not isinstance(x, int | float):
-            raise ProtocolError(f"json: {key!r} must hold numbers, got {x!r:.60}")
+            raise ProtocolError(f"json: {key!r} must hold numbers, got {x!r:.60}", reason="json")
         out.append(float(x))
     a = np.array(out)
     if not np.all(np.isfinite(a)):
-        raise ProtocolError(f"nonfinite: {key} {out}")
+        raise ProtocolError(f"nonfinite: {key} {out}", reason="nonfinite")
     return a
 
 
 def _load_json(data: bytes) -> Any:
     if len(data) > JSON_MAX_BYTES:
-        raise ProtocolError(f"json: line of {len(data)} bytes (at most {JSON_MAX_BYTES})")
+        raise ProtocolError(
+            f"json: line of {len(data)} bytes (at most {JSON_MAX_BYTES})", reason="json"
+        )
     if data.count(b"[") + data.count(b"{") > JSON_MAX_CONTAINERS:
         raise ProtocolError(
-            f"json: more than {JSON_MAX_CONTAINERS} arrays and objects (nested too deep?)"
+            f"json: more than {JSON_MAX_CONTAINERS} arrays and objects (nested too deep?)",
+            reason="json",
         )
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise ProtocolError(f"json: not UTF-8 ({exc.reason} at byte {exc.start})") from None
+        raise ProtocolError(
+            f"json: not UTF-8 ({exc.reason} at byte {exc.start})", reason="json"
+        ) from None
     try:
         return json.loads(
             text, parse_int=_parse_int, parse_float=_parse_float, parse_constant=_parse_constant
@@ -215,9 +228,9 @@ def _load_json(data: bytes) -> Any:
     except ProtocolError:
         raise
     except json.JSONDecodeError as exc:
-        raise ProtocolError(f"json: not a JSON object ({exc})") from None
+        raise ProtocolError(f"json: not a JSON object ({exc})", reason="json") from None
     except (ValueError, RecursionError, OverflowError, TypeError) as exc:  # defence in depth
-        raise ProtocolError(f"json: cannot parse ({type(exc).__name__})") from None
+        raise ProtocolError(f"json: cannot parse ({type(exc).__name__})", reason="json") from None
 
 
 def decode_json_motion(data: bytes) -> MotionMessage:
@@ -225,16 +238,17 @@ def decode_json_motion(data: bytes) -> MotionMessage:
     but :class:`ProtocolError`."""
     obj = _load_json(data)
     if not isinstance(obj, dict):
-        raise ProtocolError("json: expected an object")
+        raise ProtocolError("json: expected an object", reason="json")
     unknown = sorted(set(obj) - _JSON_KEYS)
     if unknown:
         raise ProtocolError(
             f"json: unknown key(s) {', '.join(k[:40] for k in unknown)}; "
-            f"valid: {', '.join(sorted(_JSON_KEYS))}"
+            f"valid: {', '.join(sorted(_JSON_KEYS))}",
+            reason="json",
         )
     seq = obj.get("seq")
     if seq is not None and (isinstance(seq, bool) or not isinstance(seq, int) or seq < 0):
-        raise ProtocolError(f"json: seq must be an integer >= 0, got {seq!r:.40}")
+        raise ProtocolError(f"json: seq must be an integer >= 0, got {seq!r:.40}", reason="json")
     t = obj.get("t")
     t_us = None
     if t is not None:
@@ -243,7 +257,9 @@ def decode_json_motion(data: bytes) -> MotionMessage:
             or not isinstance(t, int | float)
             or not 0.0 <= float(t) <= JSON_T_MAX_S
         ):
-            raise ProtocolError(f"json: t must be a time of 0 to {JSON_T_MAX_S:g} s, got {t!r:.40}")
+            raise ProtocolError(
+                f"json: t must be a time of 0 to {JSON_T_MAX_S:g} s, got {t!r:.40}", reason="json"
+            )
         t_us = int(float(t) * 1e6)
     return MotionMessage(
         None if seq is None else seq & 0xFFFFFFFF,
@@ -313,7 +329,9 @@ class MotionInputReceiver:
         """Decode one datagram by its first bytes (raises :class:`ProtocolError`)."""
         if data[:1] == b"{":
             if self.key is not None:
-                raise ProtocolError("unkeyed: a JSON line, but source.udp.key_file requires SQM2")
+                raise ProtocolError(
+                    "unkeyed: a JSON line, but source.udp.key_file requires SQM2", reason="unkeyed"
+                )
             return decode_json_motion(data)
         return decode_motion(data, self.key)
 
