@@ -26,7 +26,6 @@ import time
 import numpy as np
 
 from seacue.frames import rot_x, rot_y, rot_z
-from seacue.link.codec import Setpoint
 from seacue.link.moog import MoogCodec
 from seacue.link.nativecodec import NativeCodec
 from seacue.link.template import TemplateCodec, TemplateConfig
@@ -37,6 +36,8 @@ from seacue.platform import (
     forward_kinematics,
     inverse_kinematics,
 )
+from seacue.platform.chain import LimitChain
+from seacue.platform.setpoint import Setpoint
 
 
 def reference_ik(geometry: StewartGeometry, poses: np.ndarray) -> np.ndarray:
@@ -124,6 +125,9 @@ def main() -> None:
     ws = Workspace(g)
     far = np.array([0.3, 0.2, 0.25, 0.3, 0.2, 0.4])
     limiter = ActuatorRateLimiter(g, 0.01)
+    band = (g.stroke[0] + 0.005, g.stroke[1] - 0.005)
+    chain = LimitChain(g, 0.01, band)
+    chain_plain = LimitChain(g, 0.01, band, compiled=False)
     native = NativeCodec(g)
     moog = MoogCodec(geometry=g)
     template = TemplateCodec(TemplateConfig(), g.stroke)
@@ -158,6 +162,13 @@ def main() -> None:
         "fk_from_neutral": fk_cold_stats,
         "pose_limiter_unreachable": _per_call_us(lambda i: ws.limit(far), 500),
         "rate_limiter_step": _per_call_us(lambda i: limiter.step(lengths[i]), n),
+        # The service's limits: pose box, pose limiter, IK, rate limiter in one step (the
+        # compiled call where it applies, and the plain blocks alone).
+        "limit_chain_step": {
+            "compiled": chain.compiled,
+            "compiled_us": _per_call_us(lambda i: chain.step(traj[i]), n),
+            "plain_us": _per_call_us(lambda i: chain_plain.step(traj[i]), n),
+        },
         "encode_us": {
             "native": _per_call_us(lambda i: native.motion(sp), n)["median_us"],
             "moog": _per_call_us(lambda i: moog.motion(sp), n)["median_us"],
