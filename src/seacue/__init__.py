@@ -18,8 +18,12 @@ Shared conventions (SI units, NED world frame, FRD body frames, Euler ZYX) are s
 :mod:`seacue.frames` and :mod:`seacue.motion`.
 """
 
+from seacue._moved import install as _install_moved
 from seacue.errors import ConfigError, MotionDataError, ProtocolError, SeacueError
 
 __version__ = "0.1.0"
 
 __all__ = ["ConfigError", "MotionDataError", "ProtocolError", "SeacueError", "__version__"]
+
+# Old module paths (before the layers of docs/architecture.md) resolve, with a warning.
+_install_moved()

@@ -4,7 +4,7 @@
 CasADi SX graph (with common subexpressions eliminated) and derives from it
 
 - ``derive(s, dt) -> k``: the run constants ``k = [s; dt; h]`` of a ship and a step: the
-  ship vector ``s`` (:func:`seacue.ship.dynamics.ship_vector`), the step ``dt`` [s] and
+  ship vector ``s`` (:func:`seacue.ship.shipvector.ship_vector`), the step ``dt`` [s] and
   every subexpression ``h`` of the model that depends on them alone (CasADi's
   ``extract_parametric``: products of coefficients, ``rate * dt`` ...), computed once per
   run instead of once per step,

@@ -77,8 +77,7 @@ T. I. Fossen, *Handbook of Marine Craft Hydrodynamics and Motion Control*, 2nd e
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields, is_dataclass
-from types import SimpleNamespace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -86,12 +85,13 @@ import numpy as np
 from seacue.arrays import FloatArray
 from seacue.errors import SeacueError
 from seacue.frames import G
-from seacue.ship.loads import WIND_NODE_USED, DriftSeries, isherwood_coefficients, wind_loads
+from seacue.ship.loads import DriftSeries, wind_loads
 from seacue.ship.mmg import mmg_forces
 from seacue.ship.presets import ShipParams
 from seacue.ship.seakeeping import component_static_response, heave_pitch_coefficients
+from seacue.ship.shipvector import ShipView, ship_vector
 
-__all__ = ["ModelConfig", "ShipModel", "euler_rates", "ship_vector"]
+__all__ = ["ModelConfig", "ShipModel", "euler_rates"]
 
 ENV_NAMES = ("wind_speed", "wind_from", "current_n", "current_e")
 CONTROL_NAMES = ("delta_cmd", "n_p", "zz_rudder", "zz_angle", "psi_ref")
@@ -172,8 +172,8 @@ class ShipModel:
     """The equations of one ship, written once for plain floats and for CasADi.
 
     The formulas read the ship's coefficients from :meth:`ship_view`: floats for the plain
-    reference, symbols of the ship vector (:func:`ship_vector`) in the CasADi graph, so the
-    compiled code serves every ship of the same :class:`ModelConfig`.
+    reference, symbols of the ship vector (:func:`~seacue.ship.shipvector.ship_vector`) in the
+    CasADi graph, so the compiled code serves every ship of the same :class:`ModelConfig`.
 
     Parameters
     ----------
@@ -204,12 +204,15 @@ class ShipModel:
             self.hp = heave_pitch_coefficients(
                 ship.length, ship.beam, ship.mass, ship.rho, ship.seakeeping, bg
             )
-        self.ship_names, values = ship_vector(self)
-        #: The ship vector (:func:`ship_vector`), the tail of the full parameters of the
-        #: formulas (:meth:`full_params`); the compiled code takes it as a run-time input.
+        self.ship_names, values = ship_vector(
+            ship, config, self.minv, getattr(self, "b44", None), getattr(self, "hp", None)
+        )
+        #: The ship vector (:func:`~seacue.ship.shipvector.ship_vector`), the tail of the full
+        #: parameters of the formulas (:meth:`full_params`); the compiled code takes it as a
+        #: run-time input.
         self.ship_values = np.array(values, dtype=np.float64)
         self.n_ship = len(values)
-        self._float_ship = _ShipView(self.ship_names, values, config)
+        self._float_ship = ShipView(self.ship_names, values, config)
 
     @property
     def nx(self) -> int:
@@ -262,7 +265,7 @@ class ShipModel:
         if isinstance(p, (list, tuple, np.ndarray)):
             return self._float_ship
         off = self.config.n_params
-        return _ShipView(self.ship_names, [p[off + k] for k in range(self.n_ship)], self.config)
+        return ShipView(self.ship_names, [p[off + k] for k in range(self.n_ship)], self.config)
 
     def _unpack_params(self, p: Any) -> tuple[Any, Any, Any]:
         c = self.config
@@ -589,98 +592,3 @@ def _drift_eval(drift: tuple[list[list[Any]], list[list[Any]]], c: Any, s: Any) 
             out[i] = out[i] + pp[k][i] * ck + qq[k][i] * sk
         ck, sk = ck * c - sk * s, sk * c + ck * s
     return out
-
-
-def _minv_used(i: int, k: int) -> bool:
-    """Whether entry ``(i, k)`` of the inverse mass matrix can be non-zero: surge (row and
-    column 0) is decoupled from the other rows in the 3- and 4-DOF mass matrices."""
-    return (i == 0) == (k == 0)
-
-
-def ship_vector(model: ShipModel) -> tuple[list[str], list[float]]:
-    """The ship of ``model`` as a flat vector of numbers: names and values in a fixed order.
-
-    First every number of :class:`~seacue.ship.presets.ShipParams` in the order of its
-    dataclass fields, with the nested groups (``hull``, ``propeller``, ``rudder``, ``roll``,
-    ``seakeeping``, ``windage``) flattened in their own field order (``"hull.X_vv"``);
-    optional fields (``None`` allowed) are left out, their effect is in the derived values.
-    Then the values that ``model`` derived from them in numpy: mass, dimensional added
-    masses, ``z_G``, ``z_H``, ``z_R``, ``BM``, ``C_44``, the structurally non-zero entries of
-    the inverse mass matrix, and by configuration ``B_44`` (4- and 6-DOF), the heave-pitch
-    coefficients (6-DOF) and the Isherwood table (wind). The names depend only on the
-    model's :class:`ModelConfig`, so the compiled code takes the vector as a run-time input
-    and serves every ship.
-    """
-    ship, config = model.ship, model.config
-    names: list[str] = []
-    values: list[float] = []
-
-    def put(name: str, value: Any) -> None:
-        names.append(name)
-        values.append(float(value))
-
-    for f in fields(ship):
-        v = getattr(ship, f.name)
-        if is_dataclass(v):
-            for g in fields(v):
-                if g.type in ("float", "int"):
-                    put(f"{f.name}.{g.name}", getattr(v, g.name))
-        elif f.type in ("float", "int"):
-            put(f.name, v)
-    a = ship.added()
-    for n, val in (
-        ("mass", ship.mass),
-        ("added.m_x", a["m_x"]),
-        ("added.m_y", a["m_y"]),
-        ("z_g", ship.z_g),
-        ("z_h", ship.z_h),
-        ("z_r", ship.z_r),
-        ("bm", ship.bm),
-        ("c44", ship.c44),
-    ):
-        put(n, val)
-    nm = model.minv.shape[0]
-    for r in range(nm):
-        for k in range(nm):
-            if _minv_used(r, k):
-                put(f"minv.{r}.{k}", model.minv[r, k])
-    if config.dof >= 4:
-        put("b44", model.b44)
-    if config.dof == 6:
-        for key in HP_KEYS:
-            put(f"hp.{key}", model.hp[key])
-    if config.wind:
-        nodes = isherwood_coefficients(ship.windage, ship.beam)
-        for r, k in zip(*np.nonzero(WIND_NODE_USED), strict=True):
-            put(f"wind_nodes.{r}.{k}", nodes[r, k])
-    return names, values
-
-
-HP_KEYS = ("m33", "c33", "b33", "m55", "c55", "b55")
-
-
-class _ShipView:
-    """The ship vector as attributes shaped like :class:`ShipParams` (``view.hull.X_vv``,
-    ``view.mass``, ``view.added["m_x"]``, ``view.minv[i, k]`` ...), its entries floats or
-    CasADi symbols."""
-
-    def __init__(self, names: list[str], values: list[Any], config: ModelConfig) -> None:
-        groups: dict[str, dict[str, Any]] = {}
-        minv: dict[tuple[int, int], Any] = {}
-        nodes = [[0.0, 0.0, 0.0] for _ in range(WIND_NODE_USED.shape[0])]
-        for name, val in zip(names, values, strict=True):
-            head, _, rest = name.partition(".")
-            if head == "minv":
-                r, k = rest.split(".")
-                minv[int(r), int(k)] = val
-            elif head == "wind_nodes":
-                r, k = rest.split(".")
-                nodes[int(r)][int(k)] = val
-            elif rest:
-                groups.setdefault(head, {})[rest] = val
-            else:
-                setattr(self, head, val)
-        for head, d in groups.items():
-            setattr(self, head, d if head in ("added", "hp") else SimpleNamespace(**d))
-        self.minv = minv
-        self.wind_nodes = nodes if config.wind else None
