@@ -124,21 +124,21 @@ def compute(ticks: int) -> dict[str, object]:
         py.step(f, w, e)
         t_py[i] = (time.perf_counter_ns() - t0) / 1e3
     # A whole tick with the rig session running (network replaced by an in-process rig).
-    runner = ServiceRunner(ServiceConfig(), transport=_EchoRig())
-    runner.session.request_engage()
-    k = 0
-    while runner.session.phase is not Phase.RUNNING and k < 10_000:
-        runner.tick(k * dt, k * dt)
-        k += 1
-    for _ in range(int(6.0 / dt)):  # through the 5 s soft start
-        runner.tick(k * dt, k * dt)
-        k += 1
-    t_tick = np.empty(ticks)
-    for i in range(ticks):
-        t0 = time.perf_counter_ns()
-        runner.tick(k * dt, k * dt)
-        t_tick[i] = (time.perf_counter_ns() - t0) / 1e3
-        k += 1
+    with ServiceRunner(ServiceConfig(), transport=_EchoRig()) as runner:
+        runner.session.request_engage()
+        k = 0
+        while runner.session.phase is not Phase.RUNNING and k < 10_000:
+            runner.tick(k * dt, k * dt)
+            k += 1
+        for _ in range(int(6.0 / dt)):  # through the 5 s soft start
+            runner.tick(k * dt, k * dt)
+            k += 1
+        t_tick = np.empty(ticks)
+        for i in range(ticks):
+            t0 = time.perf_counter_ns()
+            runner.tick(k * dt, k * dt)
+            t_tick[i] = (time.perf_counter_ns() - t0) / 1e3
+            k += 1
     return {
         "ticks": ticks,
         "source_and_washout_us": _pct(t_sw),
@@ -164,11 +164,8 @@ def run_at(rate_hz: float, seconds: float, realtime: bool) -> dict[str, object]:
         )
         if realtime and hasattr(os, "sched_setaffinity") and (os.cpu_count() or 1) > 1:
             os.sched_setaffinity(rig.proc.pid, {1})  # the mock rig on the other core
-        runner = ServiceRunner(cfg)
-        try:
+        with ServiceRunner(cfg) as runner:
             res = runner.run()
-        finally:
-            runner.transport.close()
         sched = runner.scheduler
         late = sched.wake_latencies_s() * 1e3  # ms
         period = np.diff(late)  # actual period minus nominal [ms]
@@ -334,9 +331,9 @@ def flood_run(rate_hz: float, seconds: float, datagrams_hz: float) -> dict[str, 
         driver = threading.Thread(target=drive, daemon=True)
         driver.start()
         try:
-            res = runner.run()
+            with runner:
+                res = runner.run()
         finally:
-            runner.transport.close()
             legit.halt.set()
             legit.join(5)
             driver.join(5)

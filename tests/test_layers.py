@@ -49,7 +49,7 @@ LAYER_NAMES = ("core", "models", "link", "sims", "service", "tools", "face")
 
 #: Edges allowed between packages of one layer (importer -> imported); all others are not.
 WITHIN_LAYER: set[tuple[str, str]] = {
-    ("cueing", "vestibular"),  # the washouts are built on the perception models
+    ("cueing", "vestibular"),  # an optimal or MPC washout builds on the perception models
 }
 
 

@@ -47,12 +47,19 @@ T = TypeVar("T")
 
 def load_toml(path: str | Path) -> dict[str, Any]:
     """Parse a TOML file; a missing file or a syntax error becomes a :class:`ConfigError`."""
+    return load_toml_text(path)[0]
+
+
+def load_toml_text(path: str | Path) -> tuple[dict[str, Any], str]:
+    """Parse a TOML file and return it with its text (kept in telemetry headers); a missing
+    file or a syntax error becomes a :class:`ConfigError` naming the file."""
     p = Path(path)
     try:
-        with p.open("rb") as fh:
-            return tomllib.load(fh)
+        text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError(f"{p}: no such config file") from None
+    try:
+        return tomllib.loads(text), text
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{p}: invalid TOML: {exc}") from None
 

@@ -8,11 +8,12 @@ from seacue.errors import ConfigError
 
 
 def test_a_preset_by_name():
-    assert washout_table() == ({"preset": "ship"}, "--preset", "preset ship")
+    assert washout_table() == ({"preset": "ship"}, "preset", "preset ship")
+    assert washout_table(preset_from="--preset").where == "--preset"
     for name in CLASSICAL_PRESETS:
         assert washout_table(preset=name).table == {"preset": name}
     with pytest.raises(ConfigError, match="--preset: unknown preset 'nope'; valid: ship, "):
-        washout_table(preset="nope")
+        washout_table(preset="nope", preset_from="--preset")
 
 
 def test_a_file_with_a_washout_table(tmp_path):

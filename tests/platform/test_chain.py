@@ -8,6 +8,7 @@ import pytest
 from seacue.platform import StewartGeometry
 from seacue.platform.chain import LimitChain
 from seacue.platform.kinematics import inverse_kinematics
+from seacue.platform.setpoint import Setpoint
 
 GEOM = StewartGeometry.default()
 DT = 0.01
@@ -80,13 +81,22 @@ def test_the_pose_box_clips_and_counts():
 
 def test_resync_restarts_from_the_gate():
     """After the link sent something else, the rate limiter starts from the gate's lengths
-    and rate, and the last safe setpoint is what was sent."""
+    and rate (not from its own), and the last safe setpoint is what was sent."""
     chain = LimitChain(GEOM, DT, BAND, compiled=False)
-    sent = chain.step(np.array([0.0, 0.0, -0.02, 0.0, 0.0, 0.0]), running=False).setpoint
-    chain.gate.reset(sent.lengths, sent.pose)
+    for k in range(20):  # a heave ramp: the limiter is moving
+        chain.step(np.array([0.0, 0.0, -0.002 * k, 0.0, 0.0, 0.0]))
+    own_lengths = chain.rate_limiter.lengths.copy()
+    assert np.abs(chain.rate_limiter.velocity).max() > 1e-3
+    # What the link actually sent: two frames of a different motion, committed at the gate.
+    other = chain.step(np.array([0.01, 0.0, 0.0, 0.0, 0.0, 0.0]), running=False).setpoint
+    sent = Setpoint(other.pose, other.lengths + 1e-4)
+    chain.gate.reset(other.lengths, other.pose)
+    chain.gate.commit(sent.lengths, sent.pose)
+    assert np.abs(chain.gate.velocity - 1e-4 / DT).max() < 1e-9
     chain.resync(sent)
     np.testing.assert_array_equal(chain.rate_limiter.lengths, sent.lengths)
     np.testing.assert_array_equal(chain.rate_limiter.velocity, chain.gate.velocity)
+    assert np.abs(chain.rate_limiter.lengths - own_lengths).max() > 1e-3
     assert chain.last_safe is sent
     chain.reset()
     np.testing.assert_array_equal(chain.last_safe.lengths, GEOM.home_lengths)

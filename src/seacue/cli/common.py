@@ -12,7 +12,10 @@ import logging
 import os
 import sys
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from seacue.service.config import ServiceConfig
 
 __all__ = [
     "Handler",
@@ -92,7 +95,7 @@ def status_line(line: str) -> None:
     sys.stderr.flush()
 
 
-def preflight(cfg: Any) -> bool:
+def preflight(cfg: ServiceConfig) -> bool:
     """The checks of ``seacue config check`` before a run: an error in what the run opens at
     start (files, ports, codec) is printed and stops it (False); the other findings are
     logged as warnings (the real-time path handles what they warn of safely)."""

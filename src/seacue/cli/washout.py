@@ -58,7 +58,7 @@ def _cmd_washout_plot(args: argparse.Namespace) -> int:
 
     if not (1.0 <= args.rate <= 2000.0):
         raise SeacueError(f"--rate must be in [1, 2000] Hz, got {args.rate}")
-    table, where, name = washout_table(args.params, args.preset)
+    table, where, name = washout_table(args.params, args.preset, preset_from="--preset")
     res = plot_washout(washout_from_table(table, 1.0 / args.rate, where), args.out, name)
     if args.json:
         print_json(res)

@@ -19,8 +19,9 @@ A compilation is announced once, at INFO, with its expected duration: the size o
 generated C times this machine's last compile time per megabyte (kept in
 ``compile_times.json`` in the cache), else the caller's estimate.
 
-Used by the ship model (:mod:`seacue.ship.codegen`) and by the compiled forward kinematics
-(:mod:`seacue.platform.forward`).
+Used by the ship model (:mod:`seacue.ship.codegen`), the washout step
+(:mod:`seacue.cueing.compiled`), the limit step (:mod:`seacue.platform.compiled`) and the
+forward kinematics (:mod:`seacue.platform.forward`).
 """
 
 from __future__ import annotations

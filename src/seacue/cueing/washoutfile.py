@@ -22,9 +22,12 @@ class WashoutTable(NamedTuple):
     name: str
 
 
-def washout_table(path: str | Path | None = None, preset: str | None = None) -> WashoutTable:
+def washout_table(
+    path: str | Path | None = None, preset: str | None = None, preset_from: str = "preset"
+) -> WashoutTable:
     """The ``[washout]`` table of the TOML file ``path``, or else of the preset ``preset``
-    (default ``"ship"``).
+    (default ``"ship"``); ``preset_from`` names where the preset was given (the prefix of
+    its errors, e.g. a command-line option).
 
     Raises
     ------
@@ -41,6 +44,6 @@ def washout_table(path: str | Path | None = None, preset: str | None = None) -> 
     name = preset or "ship"
     if name not in CLASSICAL_PRESETS:
         raise ConfigError(
-            f"--preset: unknown preset {name!r}; valid: {', '.join(CLASSICAL_PRESETS)}"
+            f"{preset_from}: unknown preset {name!r}; valid: {', '.join(CLASSICAL_PRESETS)}"
         )
-    return WashoutTable({"preset": name}, "--preset", f"preset {name}")
+    return WashoutTable({"preset": name}, preset_from, f"preset {name}")

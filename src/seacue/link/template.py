@@ -391,7 +391,7 @@ class TemplateCodec:
     ``connect`` sends the start string, ``engage``, ``motion`` and ``hold`` a frame, ``park``
     the stop string (or a frame at the park values when there is no stop string); ``idle``
     sends nothing. There is no feedback: ``decode`` counts anything received as
-    ``unexpected`` and returns nothing. :class:`~seacue.link.codec.RigSession` ramps the
+    ``unexpected`` and returns nothing. :class:`~seacue.link.session.RigSession` ramps the
     rig from its park lengths to neutral on engage and back on park, and sends ``park`` only
     at the end of that ramp.
 

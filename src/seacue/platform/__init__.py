@@ -1,5 +1,6 @@
-"""The rig: Stewart geometry and kinematics, workspace limits, rig protocols, transports and a
-mock rig.
+"""The mechanism: Stewart geometry and kinematics, workspace limits, rotary rigs, and the limit
+chain (pose limiter, inverse kinematics, rate limiter, last gate). The rig protocols and
+transports are in :mod:`seacue.link`, the mock rigs in :mod:`seacue.rigsim`.
 
 (Inside this package, use ``sys.platform`` rather than the standard-library ``platform``
 module.)

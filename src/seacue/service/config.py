@@ -13,13 +13,20 @@ from __future__ import annotations
 
 import logging
 import math
-import tomllib
 import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, TypeVar
 
-from seacue.config import check_fields, check_keys, check_types, kwargs_from_table, read_table, spec
+from seacue.config import (
+    check_fields,
+    check_keys,
+    check_types,
+    kwargs_from_table,
+    load_toml_text,
+    read_table,
+    spec,
+)
 from seacue.config import from_table as _from_table
 from seacue.cueing.params import ClassicalParams
 from seacue.cueing.presets import CLASSICAL_PRESETS, classical_params_from_table
@@ -433,13 +440,5 @@ def parse_config(doc: dict[str, Any], origin: str = "<config>", text: str = "") 
 
 def load_config(path: str | Path) -> ServiceConfig:
     """Read and validate a service config file."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{p}: no such config file") from None
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{p}: invalid TOML: {exc}") from None
-    return parse_config(doc, str(p), text)
+    doc, text = load_toml_text(path)
+    return parse_config(doc, str(Path(path)), text)

@@ -14,7 +14,7 @@ Each tick, on a fixed-rate monotonic schedule
    narrowed to the codec's value range), inverse kinematics, the actuator rate limiter
    (velocity and acceleration), and a check that holds the last safe setpoint if anything is
    non-finite or outside the band (counted);
-5. hand the setpoint to the :class:`~seacue.link.codec.RigSession`, which runs the rig's
+5. hand the setpoint to the :class:`~seacue.link.session.RigSession`, which runs the rig's
    life cycle (connect, engage, run, park), its fault latch and watchdogs (feedback, foreign
    seq, following error, repeated rig faults) and the last gate
    (:class:`~seacue.platform.gate.MotionGate`: every frame as the rig reads it against the
