@@ -37,6 +37,7 @@ __all__ = [
     "WGS84_A",
     "WGS84_F",
     "G",
+    "body_rates",
     "body_rates_from_euler_rates",
     "cross",
     "ecef_to_geodetic",
@@ -209,26 +210,28 @@ def euler_rates_from_body_rates(euler: ArrayLike, omega_body: ArrayLike) -> Floa
     return np.einsum("...ij,...j->...i", euler_rate_matrix(euler), w)
 
 
-def body_rates_from_euler_rates(euler: ArrayLike, euler_dot: ArrayLike) -> FloatArray:
-    """Body angular velocity ``omega = T^-1(euler) @ d(euler)/dt`` [rad/s]; shapes (..., 3).
+def body_rates(roll: Any, pitch: Any, euler_dot: Any, ops: Any = MATH_OPS) -> tuple[Any, Any, Any]:
+    """``omega = T^-1(roll, pitch) d(euler)/dt`` [rad/s] over ``ops`` (the inverse of
+    :func:`euler_rates`; the one definition, used by the bridge motion's CasADi graph and by
+    :func:`body_rates_from_euler_rates`).
 
     .. math::
         \\omega = \\begin{bmatrix} \\dot\\phi - \\dot\\psi s_\\theta \\\\
         \\dot\\theta c_\\phi + \\dot\\psi c_\\theta s_\\phi \\\\
         -\\dot\\theta s_\\phi + \\dot\\psi c_\\theta c_\\phi \\end{bmatrix}
     """
+    cr, sr = ops.cos(roll), ops.sin(roll)
+    cp, sp = ops.cos(pitch), ops.sin(pitch)
+    d0, d1, d2 = euler_dot[0], euler_dot[1], euler_dot[2]
+    return (d0 - d2 * sp, d1 * cr + d2 * cp * sr, -d1 * sr + d2 * cp * cr)
+
+
+def body_rates_from_euler_rates(euler: ArrayLike, euler_dot: ArrayLike) -> FloatArray:
+    """Body angular velocity ``omega = T^-1(euler) @ d(euler)/dt`` [rad/s]; shapes (..., 3)
+    (:func:`body_rates` on arrays)."""
     e = _last_axis(euler, 3, "euler")
     d = _last_axis(euler_dot, 3, "euler_dot")
-    cr, sr = np.cos(e[..., 0]), np.sin(e[..., 0])
-    cp, sp = np.cos(e[..., 1]), np.sin(e[..., 1])
-    return np.stack(
-        [
-            d[..., 0] - d[..., 2] * sp,
-            d[..., 1] * cr + d[..., 2] * cp * sr,
-            -d[..., 1] * sr + d[..., 2] * cp * cr,
-        ],
-        -1,
-    )
+    return np.stack(body_rates(e[..., 0], e[..., 1], np.moveaxis(d, -1, 0), np), -1)
 
 
 def cross(a: ArrayLike, b: ArrayLike) -> FloatArray:

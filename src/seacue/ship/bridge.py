@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from seacue.frames import G, cross, euler_rotation
+from seacue.frames import G, body_rates, cross, euler_rotation
 
 __all__ = ["lever_arm_acceleration", "specific_force_at"]
 
@@ -91,13 +91,7 @@ def specific_force_at(model: Any, x: Any, u: Any, p: Any, lever: Any) -> tuple[A
     psi_rate = d[i["psi"]]
     e = [phi, theta, psi]
     ed = [phi_rate, th_rate, psi_rate]
-    cr, sr = ca.cos(phi), ca.sin(phi)
-    cp, sp = ca.cos(theta), ca.sin(theta)
-    omega = ca.vertcat(
-        ed[0] - ed[2] * sp,
-        ed[1] * cr + ed[2] * cp * sr,
-        -ed[1] * sr + ed[2] * cp * cr,
-    )
+    omega = ca.vertcat(*body_rates(phi, theta, ed, ops))
     zeta_rate = x[i["zeta_dot"]] if c.dof == 6 else ca.SX(0.0)
     v_o = ca.vertcat(d[i["x"]], d[i["y"]], -zeta_rate)
     a_o = ca.jtimes(v_o, x, xdot)
