@@ -76,7 +76,8 @@ _PKG = Path(__file__).resolve().parents[1]
 GRAPH_SOURCES = (
     *sorted((_PKG / "ship").rglob("*.py")),
     *sorted((_PKG / "compiled").glob("*.py")),
-    *(_PKG / f for f in ("__init__.py", "arrays.py", "config.py", "errors.py", "frames.py")),
+    *(_PKG / f for f in ("__init__.py", "_moved.py", "arrays.py", "config.py", "errors.py")),
+    _PKG / "frames.py",
     _PKG / "motion.py",
 )
 
