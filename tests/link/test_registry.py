@@ -55,3 +55,14 @@ def test_feedback_framer_for_serial_links():
     assert keyed is not None and keyed.magic == FEEDBACK_MAGIC_V2
     assert open_feedback_framer("moog") is None
     assert open_feedback_framer("template") is None
+
+
+def test_only_moog_dof_mode_sends_poses():
+    # The limit chain recomputes the pose by forward kinematics only for a link that sends
+    # poses (the runner asks the codec; it used to compare protocol strings).
+    from seacue.link.moog import MoogConfig
+
+    assert open_codec("moog", GEOM, moog=MoogConfig(mode="dof")).sends_poses is True
+    assert open_codec("moog", GEOM, moog=MoogConfig(mode="length")).sends_poses is False
+    assert open_codec("native", GEOM).sends_poses is False
+    assert open_codec("template", GEOM).sends_poses is False

@@ -212,6 +212,13 @@ class RigCodec(Protocol):
     has_feedback: bool
     rejected: Counter[str]
 
+    @property
+    def sends_poses(self) -> bool:
+        """The frames carry a pose, not actuator lengths (Moog DOF mode): where the rate
+        limiter changes the lengths, the pose sent must come back from them by forward
+        kinematics."""
+        ...
+
     def connect(self, sp: Setpoint) -> bytes:
         """Bytes that establish the link (empty if the protocol has none)."""
 

@@ -497,6 +497,11 @@ class MoogCodec:
         return None
 
     @property
+    def sends_poses(self) -> bool:
+        """DOF mode sends poses (length mode sends actuator lengths)."""
+        return self.config.mode == "dof"
+
+    @property
     def pose_box(self) -> FloatArray | None:
         """DOF mode: the envelope as bounds of seacue's pose ``[x, y, z, roll, pitch, yaw]``
         about neutral, shape (6, 2) [m, rad]; None in length mode."""

@@ -118,6 +118,7 @@ class NativeCodec:
 
     name = "native"
     has_feedback = True
+    sends_poses = False
 
     def __init__(
         self,

@@ -419,6 +419,7 @@ class TemplateCodec:
 
     name = "template"
     has_feedback = False
+    sends_poses = False
 
     def __init__(
         self,

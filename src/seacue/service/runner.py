@@ -156,7 +156,7 @@ class ServiceRunner:
             pose_box=getattr(self.codec, "pose_box", None),
             pose_limiter=cfg.limits.pose_limiter,
             rate_limiter=cfg.limits.rate_limiter,
-            pose_output=cfg.link.protocol == "moog" and cfg.moog.mode == "dof",
+            pose_output=self.codec.sends_poses,
             resolution=float(getattr(self.codec, "resolution", 0.0)),
             dof_rate_max=getattr(self.codec, "dof_rate_max", None),
         )
