@@ -16,6 +16,10 @@ sample for that tick (specific force (3,) [m/s^2], angular velocity (3,) [rad/s]
 
 Every sample passes :class:`~seacue.service.plausible.PlausibilityCheck` before it is used;
 the first rejection of each reason is logged as a warning naming the key or range.
+
+The ship and replay sources also predict their motion (``predict(horizon_s, dt)``, the wave
+preview of a model-predictive washout): the ship source runs its simulator ahead, the replay
+reads ahead in its recording; the UDP source does not predict.
 """
 
 from __future__ import annotations
@@ -44,6 +48,7 @@ __all__ = [
     "ShipSource",
     "UdpSource",
     "make_source",
+    "predict_nodes",
 ]
 
 log = logging.getLogger(__name__)
@@ -90,6 +95,77 @@ class MotionSource(Protocol):
     def close(self) -> None:
         """Release resources."""
 
+    # Optional (not part of the structural type, so sources without it still conform):
+    #
+    #     def predict(self, horizon_s: float, dt: float) -> VehicleMotion | None:
+    #
+    # the predicted vehicle motion from the sample most recently returned by ``read``
+    # (``t[0] == 0`` is that sample, then every ``dt`` [s] until the horizon ``horizon_s``
+    # [s] is covered), or ``None`` when the source cannot predict now. It must not change
+    # what later ``read`` calls return. The ship and replay sources implement it; the
+    # service treats a source without the method as one that cannot predict:
+    # ``getattr(source, "predict", None)``.
+
+
+#: Longest preview a source gives [s], and most nodes in one (``horizon_s / dt + 1``).
+PREDICT_HORIZON_MAX_S = 60.0
+PREDICT_NODES_MAX = 100_000
+
+
+def predict_nodes(horizon_s: float, dt: float) -> FloatArray:
+    """The times [s] of a preview: ``k dt`` for ``k = 0 .. ceil(horizon_s / dt)`` (the last
+    node is at or just beyond the horizon).
+
+    Raises
+    ------
+    SeacueError
+        Naming ``horizon_s`` or ``dt`` when it is not a finite number in its range:
+        ``0 < horizon_s <= PREDICT_HORIZON_MAX_S``, ``dt > 0`` with at most
+        ``PREDICT_NODES_MAX`` nodes.
+    """
+    values = []
+    for name, v in (("horizon_s", horizon_s), ("dt", dt)):
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise SeacueError(f"predict: {name} must be a number [s], got {v!r}")
+        x = float(v)
+        if not (math.isfinite(x) and x > 0.0):
+            raise SeacueError(f"predict: {name} must be finite and > 0 [s], got {v!r}")
+        values.append(x)
+    h, step = values
+    if h > PREDICT_HORIZON_MAX_S:
+        raise SeacueError(
+            f"predict: horizon_s must be in (0, {PREDICT_HORIZON_MAX_S:g}] s, got {h:g}"
+        )
+    n = max(math.ceil(h / step - 1e-9), 1)
+    if n + 1 > PREDICT_NODES_MAX:
+        raise SeacueError(
+            f"predict: dt = {step:g} s gives {n + 1} nodes over {h:g} s; at most "
+            f"{PREDICT_NODES_MAX} (dt >= {h / (PREDICT_NODES_MAX - 1):.3g} s)"
+        )
+    t = step * np.arange(n + 1, dtype=np.float64)
+    t.setflags(write=False)
+    return t
+
+
+class _Nodes:
+    """The nodes of the last preview asked for, kept: a source is asked with the same
+    arguments every tick (:func:`predict_nodes` checks the arguments of any other call)."""
+
+    def __init__(self) -> None:
+        self.key: tuple[Any, Any] | None = None
+        self.t: FloatArray = np.zeros(0)
+
+    def get(self, horizon_s: float, dt: float) -> FloatArray:
+        key = (horizon_s, dt)
+        if self.key != key or type(horizon_s) is not float or type(dt) is not float:
+            self.t = predict_nodes(horizon_s, dt)
+            self.key = key
+        return self.t
+
+
+def _as_motion(t: FloatArray, rows: FloatArray) -> VehicleMotion:
+    return VehicleMotion(t, rows[:, 0:3], rows[:, 3:6], rows[:, 6:9])
+
 
 class _Status:
     """The status face shared by the sources (age, health, counts, warnings)."""
@@ -129,6 +205,110 @@ class _Status:
         return {"mode": self.mode, "accepted": self.accepted, "rejected": dict(self.rejected)}
 
 
+class _Lookahead:
+    """The ship's future at the simulator's step, run ahead of the live simulation and kept.
+
+    Row ``j`` of the buffer holds a state of the simulation and the bridge motion it gives
+    (``f``, ``omega``, ``euler``: 9 values); row ``j + 1`` is one :meth:`ShipSimulation.step`
+    after row ``j``. The rows are computed by the live simulation itself: its
+    :meth:`~seacue.ship.simulation.ShipSimulation.snapshot` is taken, the run-ahead state
+    restored and stepped, and the live snapshot restored, so the live state is untouched and
+    the rows are, bit for bit, what the live simulation's own steps will give (the compiled
+    step, with its autopilot and the deterministic sea, is a function of the state alone;
+    the rudder and propeller schedules are functions of the simulated time).
+
+    A request finds the live state in the buffer (by its simulated time, checked bit for bit
+    against the row's state and motion) and extends the buffer only by the steps the request
+    reaches beyond its end: called once per tick with the same horizon, that is one step per
+    call after the first. A live state not found (after ``start``, a restore, a helm step or
+    anything else that changed the live simulation) starts the buffer again from it.
+    """
+
+    def __init__(self, sim: Any) -> None:
+        self.sim = sim
+        self._x = np.zeros((0, sim.model.nx))
+        self._y = np.zeros((0, 9))
+        self._it = sim.model.idx["t"]
+        self.head = 0  # the row of the live state at the last request
+        self.size = 0  # rows in use
+        self._ahead: Any = None  # the snapshot at row size - 1
+        #: Steps run ahead and restarts of the buffer, since it was built.
+        self.steps = 0
+        self.restarts = 0
+
+    def clear(self) -> None:
+        self.head = self.size = 0
+        self._ahead = None
+
+    def _find(self, latest: FloatArray) -> int | None:
+        """The row of the live state (whose motion is ``latest``), or None."""
+        if self.size == 0:
+            return None
+        sim = self.sim
+        ahead = (sim.t - float(self._x[self.head, self._it])) / sim.dt  # steps since
+        if not math.isfinite(ahead):
+            return None
+        j = self.head + round(ahead)
+        # Bit for bit (the bytes of the state and of the motion).
+        if 0 <= j < self.size and self._x[j].tobytes() == sim.state.tobytes():
+            if self._y[j].tobytes() == latest.tobytes():
+                return j
+        return None
+
+    def window(self, latest: FloatArray, n: int) -> FloatArray:
+        """The live sample and the ``n`` steps after it, (n + 1, 9) (a view)."""
+        j = self._find(latest)
+        if j is None:
+            self.head = self.size = 0
+            self._reserve(1)
+            self._x[0] = self.sim.state
+            self._y[0] = latest
+            self.size, j = 1, 0
+            self._ahead = self.sim.snapshot()
+            self.restarts += 1
+        self.head = j
+        more = j + n + 1 - self.size
+        if more > 0:
+            self._reserve(more)
+            self._extend(more)
+        return self._y[self.head : self.head + n + 1]
+
+    def _reserve(self, more: int) -> None:
+        """Room for ``more`` rows: drop the rows before the head, grow when still short."""
+        if self.size + more <= self._x.shape[0]:
+            return
+        keep = slice(self.head, self.size)
+        self.size -= self.head
+        self.head = 0
+        cap = self._x.shape[0]
+        if self.size + more > cap:
+            cap = max(2 * cap, self.size + more, 64)
+            x, y = np.zeros((cap, self._x.shape[1])), np.zeros((cap, 9))
+        else:
+            x, y = self._x, self._y
+        x[0 : self.size] = self._x[keep]
+        y[0 : self.size] = self._y[keep]
+        self._x, self._y = x, y
+
+    def _extend(self, m: int) -> None:
+        sim = self.sim
+        live = sim.snapshot()
+        sim.restore(self._ahead)
+        try:
+            for r in range(self.size, self.size + m):
+                f, w, e = sim.step()
+                row = self._y[r]
+                row[0:3] = f
+                row[3:6] = w
+                row[6:9] = e
+                self._x[r] = sim.state
+            self._ahead = sim.snapshot()
+            self.size += m
+            self.steps += m
+        finally:
+            sim.restore(live)
+
+
 class ShipSource(_Status):
     """The built-in ship simulator, stepped once per tick.
 
@@ -161,10 +341,20 @@ class ShipSource(_Status):
         self.samples = 0
         self.plausible = PlausibilityCheck(settings.plausible)
         self._init_status(settings.stale_s)
+        #: The motion of the newest sample :meth:`read` returned, (9,); None when the last
+        #: read returned none (or before the first).
+        self._latest: FloatArray | None = None
+        self.lookahead = _Lookahead(self.sim)
+        self._nodes = _Nodes()
+        # The nodes in simulator steps: t, the step before each, the fraction of the step
+        # after it (None: every node on a step), the steps spanned.
+        self._grid: tuple[FloatArray, Any, Any, int] | None = None
 
     def start(self, now: float) -> None:
         self.sim.restore(self._boarded)
         self.plausible.reset()
+        self._latest = None
+        self.lookahead.clear()
 
     def read(self, now: float) -> Sample | None:
         f, w, e = self.sim.step()
@@ -175,10 +365,58 @@ class ShipSource(_Status):
             reason = why.reason
             self.rejected[reason] += 1
             self._warn(reason, why)
+            self._latest = None
             return None
         self.accepted += 1
         self._last_ok = now
+        self._latest = np.concatenate((f, w, e))
         return f.copy(), w.copy(), e.copy()
+
+    def predict(self, horizon_s: float, dt: float) -> VehicleMotion | None:
+        """The ship's motion over the next ``horizon_s`` [s], every ``dt`` [s].
+
+        The simulator run ahead from its own state (the compiled step with its autopilot,
+        schedules and deterministic sea): what the following :meth:`read` calls will return,
+        exactly, as long as nothing outside changes the simulation. ``t[0] == 0`` is the
+        sample the last :meth:`read` returned; nodes between the simulator's steps are
+        interpolated linearly (nodes on its steps are its samples, bit for bit). The steps run
+        ahead are kept (:class:`_Lookahead`): called every tick, a call costs about one step.
+        Leaves the live simulation as it was.
+
+        Returns
+        -------
+        VehicleMotion or None
+            None before the first sample after :meth:`start` and when the last
+            :meth:`read` returned none (an implausible sample).
+
+        Raises
+        ------
+        SeacueError
+            On a ``horizon_s`` or ``dt`` out of range (:func:`predict_nodes`).
+        """
+        t = self._nodes.get(horizon_s, dt)
+        latest = self._latest
+        if latest is None:
+            return None
+        if self._grid is None or self._grid[0] is not t:
+            p = t / self.sim.dt  # the nodes in simulator steps
+            k = np.rint(p)
+            on_step = np.abs(p - k) < 1e-6  # a node within 1e-6 of a step is that step
+            p[on_step] = k[on_step]
+            i = np.floor(p).astype(np.intp)
+            a = None if on_step.all() else (p - i)[:, None]
+            self._grid = (t, i, a, math.ceil(p[-1]))
+        _, i, a, n = self._grid
+        rows = self.lookahead.window(latest, n)
+        if a is None:
+            out = rows[i]
+        else:
+            out = (1.0 - a) * rows[i] + a * rows[np.minimum(i + 1, rows.shape[0] - 1)]
+        try:
+            return _as_motion(t, out)
+        except MotionDataError as exc:  # a diverged simulation: nothing to preview
+            log.debug("ship source: no preview: %s", exc)
+            return None
 
     def stats(self) -> dict[str, Any]:
         sim = self.sim
@@ -488,10 +726,27 @@ class ReplaySource(_Status):
         self.finished = False
         self.samples = 0
         self.loops = 0
+        self._tau: float | None = None  # the playback time of the newest sample read [s]
+        self._nodes = _Nodes()
         self._init_status(stale_s)
 
     def start(self, now: float) -> None:
         self._start = now
+        self._tau = None
+
+    def _rows(self, tau: FloatArray) -> FloatArray:
+        """The recording at playback times ``tau`` (m,) [s], (m, 9): linear interpolation,
+        wrapped into the recording with ``loop``, else held at its last sample beyond it."""
+        span = float(self._t[-1])
+        if self.loop:
+            tau = np.where(tau > span, tau - (tau // span) * span, tau)
+        else:
+            tau = np.minimum(tau, span)
+        i = np.searchsorted(self._t, tau, side="right") - 1
+        i = np.clip(i, 0, self._t.size - 2)
+        a = ((tau - self._t[i]) / (self._t[i + 1] - self._t[i]))[:, None]
+        out: FloatArray = (1.0 - a) * self._data[i] + a * self._data[i + 1]
+        return out
 
     def read(self, now: float) -> Sample | None:
         if self.finished:
@@ -501,17 +756,38 @@ class ReplaySource(_Status):
         if tau > span:
             if not self.loop:
                 self.finished = True
+                self._tau = None
                 return None
             self.loops = int(tau // span)
-            tau = tau - self.loops * span
-        i = int(np.searchsorted(self._t, tau, side="right")) - 1
-        i = min(max(i, 0), self._t.size - 2)
-        a = (tau - self._t[i]) / (self._t[i + 1] - self._t[i])
-        row = (1.0 - a) * self._data[i] + a * self._data[i + 1]
+        row = self._rows(np.array([tau]))[0]
+        self._tau = tau
         self.samples += 1
         self.accepted += 1
         self._last_ok = self._last_heard = now
         return row[0:3], row[3:6], row[6:9]
+
+    def predict(self, horizon_s: float, dt: float) -> VehicleMotion | None:
+        """The recording's next ``horizon_s`` [s] of service time, every ``dt`` [s].
+
+        Node ``t`` is what :meth:`read` returns at the time of the last read plus ``t``
+        (playback time ``speed * t`` later, the same interpolation, wrapped with ``loop``);
+        without ``loop``, the last sample holds beyond the end of the recording.
+
+        Returns
+        -------
+        VehicleMotion or None
+            None before the first :meth:`read` after :meth:`start` and once the replay has
+            finished.
+
+        Raises
+        ------
+        SeacueError
+            On a ``horizon_s`` or ``dt`` out of range (:func:`predict_nodes`).
+        """
+        t = self._nodes.get(horizon_s, dt)
+        if self._tau is None or self.finished:
+            return None
+        return _as_motion(t, self._rows(self._tau + self.speed * t))
 
     def stats(self) -> dict[str, Any]:
         return {
