@@ -84,6 +84,9 @@ def test_ship_prediction_every_tick_costs_one_step_each(seaway):
     # One restart (the first call after start) and then one step per call.
     assert la.restarts - restarts0 == 1
     assert la.steps - steps0 == n_h + n_ticks - 1
+    # The buffer does not grow with the run: room for twice the horizon, rows moved down
+    # when it is full.
+    assert la._x.shape[0] <= 2 * (n_h + 1)
     for k in range(0, n_ticks, 37):
         ahead = min(n_h, n_ticks - 1 - k)
         np.testing.assert_allclose(preds[k][: ahead + 1], reads[k : k + ahead + 1], atol=EXACT)

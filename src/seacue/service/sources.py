@@ -282,7 +282,7 @@ class _Lookahead:
         self.head = 0
         cap = self._x.shape[0]
         if self.size + more > cap:
-            cap = max(2 * cap, self.size + more, 64)
+            cap = max(2 * (self.size + more), 64)  # room to run on before the next move
             x, y = np.zeros((cap, self._x.shape[1])), np.zeros((cap, 9))
         else:
             x, y = self._x, self._y
