@@ -12,7 +12,9 @@ The chain, per sample at the service's tick rate (``--rate``, default the config
 ``service.rate_hz``):
 
 1. the washout of the config's ``[washout]`` table, stepped as the service steps it (the
-   compiled step where a C compiler is available, else :class:`ClassicalWashout`);
+   compiled step where a C compiler is available, else :class:`ClassicalWashout`), or the
+   washout of the setup's factory (``OmctSetup.washout``, any washout of the common contract:
+   :mod:`seacue.tools.omctwashout`);
 2. :class:`~seacue.platform.chain.LimitChain` for the config's rig (pose limiter, inverse
    kinematics, actuator rate limiter; band = stroke less ``limits.stroke_margin_m``; a codec's
    own envelope, Moog DOF box or template value range, is not applied);
@@ -92,6 +94,7 @@ from seacue.platform.geometry import StewartGeometry
 from seacue.platform.kinematics import forward_kinematics, inverse_kinematics
 from seacue.rigsim.actuators import ActuatorSim, MockRigParams
 from seacue.service.config import ServiceConfig, parse_config
+from seacue.tools.omctwashout import WashoutFactory, washout_poles, washout_series
 
 __all__ = [
     "FORCE_AMPLITUDE",
@@ -208,6 +211,9 @@ class OmctSetup:
         Where the felt motion is taken, platform FRD [m].
     compiled : bool
         Step the compiled washout and limit chain where a C compiler is available.
+    washout : callable or None
+        A factory ``dt -> washout`` (the common washout contract) run instead of the classical
+        washout of ``params`` (:mod:`seacue.tools.omctwashout`); ``None``: ``params``.
     """
 
     params: ClassicalParams
@@ -221,6 +227,7 @@ class OmctSetup:
     delay_s: float = 0.01
     head: tuple[float, float, float] = (0.0, 0.0, 0.0)
     compiled: bool = True
+    washout: WashoutFactory | None = None
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.rate_hz) and 1.0 <= self.rate_hz <= 2000.0):
@@ -495,9 +502,11 @@ def run_point(setup: OmctSetup, run: str, omega: float) -> dict[str, Any]:
     d_ticks, rest = divmod(round(setup.delay_s / h), n_sub)
     # The rig starts RIG_WARMUP_S before the window and reads commands d_ticks + 2 ticks old.
     first = (d_ticks + 3) * dt + RIG_WARMUP_S
+    wo = None if setup.washout is None else setup.washout(dt)
+    poles = _poles(setup.params, dt) if wo is None else washout_poles(wo)
     skip = max(
         SKIP_PERIODS,
-        math.ceil(settle_time(_poles(setup.params, dt), omega) / period),
+        math.ceil(settle_time(poles, omega) / period),
         math.ceil(first / period),
     )
     use = max(1, math.ceil(MIN_WINDOW_S / period))
@@ -505,7 +514,7 @@ def run_point(setup: OmctSetup, run: str, omega: float) -> dict[str, Any]:
     n = math.ceil((skip + use) * period / dt) + 3
     t: FloatArray = np.arange(n, dtype=np.float64) * float(dt)
     f, w, e, u = _vehicle(run, omega, t)
-    poses = _washout_poses(setup, f, w, e)
+    poses = _washout_poses(setup, f, w, e) if wo is None else washout_series(wo, f, w, e)
 
     k0 = max(math.floor((t_start - RIG_WARMUP_S) / dt), d_ticks + 3)
     kc = max(0, k0 - d_ticks - 2 - round(RIG_WARMUP_S / dt))
