@@ -1,6 +1,6 @@
 """Washout presets on the cueing cases: perceived error, false and missing cues, peaks, goals.
 
-Run: python benchmarks/cueing.py [--rates 100,500] [--sets ship,flight] [--cases all]
+Run: python benchmarks/cueing.py [--rates 100,500] [--sets ship,optimal,mpc] [--cases all]
 [--duration S] [--quick] [--jobs N] [--out FILE] [--markdown]
 
 The cases are those of :mod:`seacue.tools.cases`: the 160 m bulk carrier (``bulk-160``) and the
@@ -13,9 +13,17 @@ at the service speed: a 35 deg turning circle, a 20/20 zig-zag, a speed change (
 to 50 % and back) and a heading change (+30 deg by the autopilot). 300 s each, time from 0.
 
 Every sea case runs at every rate of ``--rates`` (default 100 and 500 Hz); the manoeuvres run at
-the first rate listed only. Each runs through every washout preset of
-:data:`seacue.cueing.presets.CLASSICAL_PRESETS` (or ``--sets``), the compiled washout where it
-builds (the same contract as :class:`~seacue.cueing.classical.ClassicalWashout`), evaluated by
+the first rate listed only. Each runs through every washout set of ``--sets`` (default all), one
+run on the same cases, metric and rig: the classical presets of
+:data:`seacue.cueing.presets.CLASSICAL_PRESETS` (``ship``, ``ship-classical``, ``flight``; the
+compiled washout where it builds, the same contract as
+:class:`~seacue.cueing.classical.ClassicalWashout`), ``optimal`` (the LQ optimal washout,
+:class:`~seacue.cueing.optimal.OptimalWashout` with the defaults of ``OptimalParams``), ``mpc``
+(the model-predictive washout, ``seacue.cueing.mpc.MPCWashout`` with its defaults on the
+benchmark's rig, the reference held constant over the horizon) and ``mpc-preview`` (the same
+with the wave preview: ``run(..., preview=True)`` gives every step the series' own known
+future). The two MPC sets run at 100 Hz only (:data:`COMPARE_RATE_HZ`): at other rates they are
+skipped, listed under ``skipped`` and in the tables. Each set is evaluated by
 :func:`seacue.tools.evaluate.evaluate_washout` on the default rig with the first 30 s skipped
 (the washout's start-up).
 
@@ -25,7 +33,18 @@ point): ``nrmse`` (the report's perceived RMSE over the vehicle's perceived stan
 deviation: 0 perfect, 1 as bad as no motion), ``rmse``, ``correlation``, ``lag_s``,
 ``phase_deg``, the disjoint time shares ``correct_share``, ``false_share``, ``missing_share``
 and ``spurious_share``, ``vehicle_peak`` and ``platform_peak``; the platform's acceleration and
-jerk, peak and rms (``platform_kinematics``), and the stroke use (``workspace``).
+jerk, peak and rms (``platform_kinematics``), and the stroke use (``workspace``: its peak,
+99th percentile and rms over time, and the samples with a length outside the stroke,
+``outside_share`` and ``outside_samples``); for the MPC sets also ``stats``, its solver's
+``solves``, ``fallbacks`` and solve time per tick ``solve_ms_median``, ``solve_ms_p99`` and
+``solve_ms_max`` [ms].
+
+``comparison`` is the side-by-side table of the sets at 100 Hz over the same cases
+(``benchmarks/cueing_report.py``): per set the mean per axis of nRMSE, RMSE, correlation, lag
+and phase, the mean perceived RMSE, the correct / false / missing / spurious shares, the peak and
+rms stroke use, the peak acceleration, the constraint violations (cases with a length outside
+the stroke) and the MPC's solver statistics; beside it the OMCT of each set
+(``goals.omct_sets``).
 
 ``goals`` checks the goals of the cueing work on these results: (1) ``peaks``: every platform
 peak (specific force deviation, angular velocity) at most the vehicle's peak plus the
@@ -36,7 +55,17 @@ share per set over every case and axis (goal: under 1 %) and the largest missing
 ``omct``: the default ``ship`` set's roll->roll gain and phase of the objective motion cueing
 test (:mod:`seacue.tools.omct`, the whole chain at the first rate) at the standard frequencies
 inside the ship band, 0.398, 0.631, 1.0 and 1.585 rad/s (goal: gain 0.9-1.1, phase within
-+-10 deg).
++-10 deg); ``omct_sets``: the same roll->roll points for every set of the run (the classical
+ones as the ship set, ``optimal`` and the MPC through the same chain by the OMCT setup's washout
+factory; the MPC at 100 Hz, the others at the first rate), each with the verdict of the same
+goal; (5) ``mpc``: the issue's goal on the MPC: "MPC cuts the mean perceived RMSE of the best
+classical set by at least 25 % at no more stroke use and with no constraint violation; MPC with
+preview at least 40 %". The mean perceived RMSE of a set is the mean over the cases at 100 Hz
+and over the six axes of ``nrmse`` (``(1 / (6 N)) sum_cases sum_axes nrmse``, null axes left
+out); the best classical set is the classical preset with the lowest; reported: each set's
+mean, the reductions ``1 - mean_mpc / mean_best`` of ``mpc`` and ``mpc-preview``, their peak
+stroke use against the best classical set's, their violations and the pass/fail flags (see
+``benchmarks/cueing_report.py``).
 
 Progress goes to stderr, one line per case; the JSON to stdout or ``--out``. ``--quick`` runs
 a short subset (two sea cases at every rate and two manoeuvres, 60 s) for a smoke run.
@@ -46,6 +75,9 @@ from __future__ import annotations
 
 import argparse
 import concurrent.futures
+import dataclasses
+import functools
+import importlib.util
 import json
 import logging
 import math
@@ -60,14 +92,39 @@ from numpy.typing import ArrayLike
 
 from seacue.cueing.classical import ClassicalWashout
 from seacue.cueing.compiled import compiled_washout
+from seacue.cueing.optimal import OptimalWashout
 from seacue.cueing.presets import CLASSICAL_PRESETS
 from seacue.platform import StewartGeometry
+from seacue.platform.kinematics import inverse_kinematics
+from seacue.platform.workspace import Workspace
 from seacue.tools.cases import CASE_SETS, CueingCase, case_motion, cueing_cases
 from seacue.tools.evaluate import evaluate_washout
 from seacue.vestibular.thresholds import REID_NAHON_1985
 
-AXES = ("f_x", "f_y", "f_z", "roll_rate", "pitch_rate", "yaw_rate")
-SETS = tuple(CLASSICAL_PRESETS)
+
+def _sibling(name: str) -> Any:
+    """A module beside this script (the benchmarks are scripts, not a package)."""
+    path = Path(__file__).resolve().with_name(name)
+    spec = importlib.util.spec_from_file_location(f"seacue_bench_{path.stem}", path)
+    assert spec is not None and spec.loader is not None, path
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+_report = _sibling("cueing_report.py")
+AXES: tuple[str, ...] = _report.AXES
+#: Every set: the classical presets, ``optimal``, ``mpc`` and ``mpc-preview``.
+SETS: tuple[str, ...] = _report.SETS
+MPC_SETS: tuple[str, ...] = _report.MPC_SETS
+#: The MPC sets run at this rate only [Hz].
+COMPARE_RATE_HZ: float = _report.COMPARE_RATE_HZ
+comparison = _report.comparison
+mpc_goal = _report.mpc_goal
+side_by_side = _report.side_by_side
+summary = _report.summary
+markdown = _report.markdown
+_entries = _report.entries
 SKIP_S = 30.0
 DEFAULT_RATES = (100.0, 500.0)
 QUICK_CASES = (
@@ -122,7 +179,7 @@ def _rates(text: str) -> tuple[float, ...]:
 
 def _sets(text: str) -> tuple[str, ...]:
     names = [v.strip() for v in text.split(",") if v.strip()]
-    bad = [n for n in names if n not in CLASSICAL_PRESETS]
+    bad = [n for n in names if n not in SETS]
     if not names or bad:
         raise argparse.ArgumentTypeError(
             f"unknown set {', '.join(bad) or repr(text)}; valid: {', '.join(SETS)}"
@@ -147,7 +204,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         "--sets",
         type=_sets,
         default=SETS,
-        help=f"washout presets, comma-separated (default all: {', '.join(SETS)})",
+        help=f"washout sets, comma-separated (default all: {', '.join(SETS)}; the MPC sets "
+        "at 100 Hz only)",
     )
     ap.add_argument("--cases", choices=CASE_SETS, default="all", help="case set (default all)")
     ap.add_argument(
@@ -201,9 +259,39 @@ class _SteppedRun:
         return out
 
 
-def make_washout(name: str, dt: float) -> tuple[Any, str]:
-    """The washout of preset ``name`` at ``dt`` [s] with a ``run`` method, and which it is
-    (``"compiled"``, ``"compiled-step"`` or ``"python"``)."""
+class _PreviewRun:
+    """``run`` with the wave preview: every step gets the series' own known future
+    (``run(..., preview=True)``); everything else is the wrapped washout's."""
+
+    uses_preview = True
+
+    def __init__(self, washout: Any) -> None:
+        self.washout = washout
+
+    def __getattr__(self, name: str) -> Any:
+        if name == "washout":  # not set yet (copying): no recursion
+            raise AttributeError(name)
+        return getattr(self.washout, name)
+
+    def run(
+        self, f_body: ArrayLike, omega_body: ArrayLike, euler: ArrayLike | None = None
+    ) -> np.ndarray:
+        return np.asarray(self.washout.run(f_body, omega_body, euler, preview=True))
+
+
+def make_washout(name: str, dt: float, geometry: StewartGeometry | None = None) -> tuple[Any, str]:
+    """The washout of set ``name`` (:data:`SETS`) at ``dt`` [s] with a ``run`` method, and which
+    it is (``"compiled"``, ``"compiled-step"``, ``"python"`` or ``"mpc"``). ``geometry``: the
+    rig the MPC constrains its actuator lengths to (None: its default)."""
+    if name == "optimal":
+        return OptimalWashout(None, dt), "python"
+    if name in MPC_SETS:
+        from seacue.cueing.mpc import MPCWashout
+
+        mpc = MPCWashout(None, dt, geometry=geometry)
+        return (mpc if name == "mpc" else _PreviewRun(mpc)), "mpc"
+    if name not in CLASSICAL_PRESETS:
+        raise ValueError(f"unknown set {name!r}; valid: {', '.join(SETS)}")
     ref = ClassicalWashout(CLASSICAL_PRESETS[name], dt)
     cw = compiled_washout(ClassicalWashout(CLASSICAL_PRESETS[name], dt))
     if cw is None:
@@ -248,12 +336,32 @@ def summarise(report: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def _entries(results: dict[str, Any]):
-    """(case, rate key, set, entry) over ``results[case]["rates"][rate][set]``."""
-    for case, c in results.items():
-        for rate, by_set in c["rates"].items():
-            for name, e in by_set.items():
-                yield case, c, rate, name, e
+def stroke_series(geometry: StewartGeometry, poses: ArrayLike) -> dict[str, Any]:
+    """The per-sample stroke use of ``poses`` (n, 6): its rms over time and the samples with a
+    length outside the stroke (stroke use above 1)."""
+    use = np.asarray(Workspace(geometry).stroke_use(inverse_kinematics(geometry, poses)))
+    return {
+        "stroke_use_rms": _r(math.sqrt(float(np.mean(use**2)))),
+        "outside_samples": int(np.count_nonzero(use > 1.0)),
+    }
+
+
+def solver_stats(washout: Any) -> dict[str, Any] | None:
+    """The MPC's ``stats`` (``solves``, ``fallbacks``, ``solve_s`` per tick [s]) as
+    ``solves``, ``fallbacks``, ``solve_ms_median``, ``solve_ms_p99``, ``solve_ms_max`` [ms];
+    None for a washout without ``stats``."""
+    st = getattr(washout, "stats", None)
+    if not st:
+        return None
+    solve = 1e3 * np.asarray(st.get("solve_s", ()), dtype=float)
+    some = solve.size > 0
+    return {
+        "solves": int(st.get("solves", 0)),
+        "fallbacks": int(st.get("fallbacks", 0)),
+        "solve_ms_median": _r(np.median(solve)) if some else None,
+        "solve_ms_p99": _r(np.percentile(solve, 99)) if some else None,
+        "solve_ms_max": _r(np.max(solve)) if some else None,
+    }
 
 
 def goals(results: dict[str, Any]) -> dict[str, Any]:
@@ -322,6 +430,8 @@ def goals(results: dict[str, Any]) -> dict[str, Any]:
             "missing_share": missing,
         },
         "omct": None,  # filled by omct_goal (it runs the chain, not these results)
+        "omct_sets": None,  # filled by omct_goal per set
+        "mpc": mpc_goal(results),
     }
 
 
@@ -329,12 +439,29 @@ def goals(results: dict[str, Any]) -> dict[str, Any]:
 OMCT_OMEGAS = tuple(10.0 ** (-1.0 + 0.2 * k) for k in (3, 4, 5, 6))
 
 
-def omct_goal(rate_hz: float) -> dict[str, Any]:
-    """Roll->roll of the default ship set through the whole chain at ``rate_hz``."""
+def _omct_washout(name: str, geometry: StewartGeometry, dt: float) -> Any:
+    return make_washout(name, dt, geometry)[0]
+
+
+def omct_rate(name: str, rate_hz: float) -> float:
+    """The rate the OMCT of set ``name`` runs at: the MPC's 100 Hz, else ``rate_hz``."""
+    return COMPARE_RATE_HZ if name in MPC_SETS else rate_hz
+
+
+def omct_goal(rate_hz: float, name: str = "ship") -> dict[str, Any]:
+    """Roll->roll of set ``name`` (default the ship set) through the whole chain at
+    ``rate_hz``: a classical preset as the service config's washout, the others by the
+    setup's washout factory (:mod:`seacue.tools.omctwashout`)."""
     from seacue.service.config import ServiceConfig
     from seacue.tools.omct import omct_setup, run_point
 
-    setup = omct_setup(ServiceConfig(), preset="ship", rate_hz=rate_hz)
+    cfg = ServiceConfig()
+    if name in CLASSICAL_PRESETS:
+        cfg = dataclasses.replace(cfg, washout=CLASSICAL_PRESETS[name])
+    setup = omct_setup(cfg, preset=name, rate_hz=rate_hz)
+    if name not in CLASSICAL_PRESETS:
+        factory = functools.partial(_omct_washout, name, setup.geometry)
+        setup = dataclasses.replace(setup, washout=factory)
     points = []
     for omega in OMCT_OMEGAS:
         r = run_point(setup, "roll", omega)["outputs"]["roll->roll"]
@@ -343,8 +470,9 @@ def omct_goal(rate_hz: float) -> dict[str, Any]:
         )
     met = all(0.9 <= p["gain"] <= 1.1 and abs(p["phase_deg"]) <= 10.0 for p in points)
     return {
-        "goal": "ship set roll->roll gain 0.9-1.1 and phase within +-10 deg at the standard "
+        "goal": f"{name} set roll->roll gain 0.9-1.1 and phase within +-10 deg at the standard "
         "frequencies inside the ship band",
+        "set": name,
         "rate_hz": rate_hz,
         "roll->roll": points,
         "met": met,
@@ -354,22 +482,38 @@ def omct_goal(rate_hz: float) -> dict[str, Any]:
 def run_case(
     case: CueingCase, rate: float, sets: tuple[str, ...], duration: float, geom: StewartGeometry
 ) -> tuple[dict[str, Any], dict[str, Any]]:
-    """One case at one rate through every set: entries by set and the timings [s]."""
+    """One case at one rate through every set: entries by set and the timings [s] (with
+    ``skipped``, the MPC sets not run at this rate, and ``set_s``, each set's time [s])."""
     t0 = time.perf_counter()
     motion = case_motion(case, rate, duration)
     t1 = time.perf_counter()
+    keep = motion.t >= motion.t[0] + SKIP_S
     out: dict[str, Any] = {}
     kinds = set()
+    skipped: list[str] = []
+    set_s: dict[str, float] = {}
     for name in sets:
-        wo, kind = make_washout(name, 1.0 / rate)
+        if name in MPC_SETS and rate != COMPARE_RATE_HZ:
+            skipped.append(name)
+            continue
+        ts = time.perf_counter()
+        wo, kind = make_washout(name, 1.0 / rate, geom)
         kinds.add(kind)
         rep = evaluate_washout(wo, motion, geom, skip_s=SKIP_S)
-        out[name] = summarise(rep)
+        entry = summarise(rep)
+        entry["workspace"].update(stroke_series(geom, rep["poses"][keep]))
+        stats = solver_stats(wo)
+        if stats is not None:
+            entry["stats"] = stats
+        out[name] = entry
+        set_s[name] = round(time.perf_counter() - ts, 2)
     t2 = time.perf_counter()
     return out, {
         "motion_s": round(t1 - t0, 2),
         "washout_s": round(t2 - t1, 2),
         "washout": sorted(kinds),
+        "set_s": set_s,
+        "skipped": skipped,
     }
 
 
@@ -405,20 +549,31 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     else:
         pool = None
         done = map(_task, jobs)
+    skipped: dict[str, dict[str, int]] = {}
     try:
         for (case, rate, _, _), (by_set, tm) in zip(jobs, done, strict=True):
             key = f"{rate:g}"
             results[case.name]["rates"][key] = by_set
             results[case.name]["timing"][key] = tm
+            for name in tm["skipped"]:
+                per = skipped.setdefault(name, {})
+                per[key] = per.get(key, 0) + 1
+            note = f", skipped {', '.join(tm['skipped'])}" if tm["skipped"] else ""
             print(
                 f"{case.name} @ {key} Hz: motion {tm['motion_s']:.1f} s, "
-                f"{len(args.sets)} sets {tm['washout_s']:.1f} s ({', '.join(tm['washout'])})",
+                f"{len(by_set)} sets {tm['washout_s']:.1f} s ({', '.join(tm['washout'])})" + note,
                 file=sys.stderr,
                 flush=True,
             )
     finally:
         if pool is not None:
             pool.shutdown(cancel_futures=True)
+    g = goals(results)
+    g["omct"] = omct_goal(args.rates[0])
+    g["omct_sets"] = {
+        name: g["omct"] if name == "ship" else omct_goal(omct_rate(name, args.rates[0]), name)
+        for name in args.sets
+    }
     wall = time.perf_counter() - start
     out = {
         "ships": "bulk-160 and kvlcc2 at full scale: the 6-DOF ship model (MMG, wave loads, "
@@ -437,8 +592,11 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
             "specific_force": list(REID_NAHON_1985.specific_force),
             "angular_velocity_deg": list(REID_NAHON_1985.angular_velocity_deg),
         },
+        "mpc_rate_hz": COMPARE_RATE_HZ,
+        "skipped": skipped,
         "results": results,
-        "goals": {**goals(results), "omct": omct_goal(args.rates[0])},
+        "comparison": comparison(results),
+        "goals": g,
         "wall_s": round(wall, 1),
     }
     text = json.dumps(out, indent=1)
@@ -448,97 +606,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         args.out.write_text(text + "\n")
     if args.markdown:
         print(markdown(out))
+    print(side_by_side(out), file=sys.stderr)
     print(f"wall time {wall:.1f} s", file=sys.stderr)
     return out
-
-
-def _fmt(v: Any, spec: str = ".2f") -> str:
-    return "-" if v is None else format(v, spec)
-
-
-def _mean(values: list[Any]) -> float | None:
-    v = [x for x in values if x is not None]
-    return float(np.mean(v)) if v else None
-
-
-def summary(out: dict[str, Any]) -> str:
-    """A Markdown table per set and group of cases (each sea state over both ships and three
-    directions, the manoeuvres over both ships), at each rate: the mean nRMSE and correlation
-    per axis, the largest false and missing shares, the largest peak ratio and stroke use."""
-    bounds = np.concatenate(
-        [np.asarray(REID_NAHON_1985.specific_force), REID_NAHON_1985.angular_velocity]
-    )
-    groups: dict[tuple[str, str, str], list[dict[str, Any]]] = {}
-    for _case, c, rate, name, e in _entries(out["results"]):
-        group = c.get("sea") or "manoeuvres"
-        groups.setdefault((group, rate, name), []).append(e)
-    lines = [
-        "| cases | Hz | set | nRMSE fx fy fz p q r | corr fx fy fz p q r | false max | "
-        "missing max | peak / bound max | stroke use max |",
-        "|---|---|---|---|---|---|---|---|---|",
-    ]
-    for (group, rate, name), es in groups.items():
-        nr = " ".join(_fmt(_mean([e["axes"][a]["nrmse"] for e in es])) for a in AXES)
-        co = " ".join(_fmt(_mean([e["axes"][a]["correlation"] for e in es])) for a in AXES)
-        fs = [e["axes"][a]["false_share"] or 0.0 for e in es for a in AXES]
-        ms = [e["axes"][a]["missing_share"] or 0.0 for e in es for a in AXES]
-        ratios = [
-            e["axes"][a]["platform_peak"] / (e["axes"][a]["vehicle_peak"] + float(bounds[j]))
-            for e in es
-            for j, a in enumerate(AXES)
-            if e["axes"][a]["platform_peak"] is not None
-            and e["axes"][a]["vehicle_peak"] is not None
-        ]
-        su = max(e["workspace"]["stroke_use"] for e in es)
-        lines.append(
-            f"| {group} ({len(es)}) | {rate} | {name} | {nr} | {co} | "
-            f"{100 * max(fs):.1f} % | {100 * max(ms):.1f} % | "
-            f"{_fmt(max(ratios) if ratios else None)} | {_fmt(su)} |"
-        )
-    return "\n".join(lines)
-
-
-def markdown(out: dict[str, Any]) -> str:
-    """A Markdown summary: the grouped table of :func:`summary`, then per case, rate and set
-    the nRMSE and correlation per axis, the largest false and missing shares, the largest peak
-    ratio and the stroke use; then the goals."""
-    lines = [
-        summary(out),
-        "",
-        "| case | Hz | set | nRMSE fx fy fz p q r | corr fx fy fz p q r | false max | "
-        "missing max | peak / bound max | stroke use |",
-        "|---|---|---|---|---|---|---|---|---|",
-    ]
-    bounds = np.concatenate(
-        [np.asarray(REID_NAHON_1985.specific_force), REID_NAHON_1985.angular_velocity]
-    )
-    for case, _c, rate, name, e in _entries(out["results"]):
-        ax = [e["axes"][a] for a in AXES]
-        nr = " ".join(_fmt(a["nrmse"]) for a in ax)
-        co = " ".join(_fmt(a["correlation"]) for a in ax)
-        fs = [a["false_share"] for a in ax if a["false_share"] is not None]
-        ms = [a["missing_share"] for a in ax if a["missing_share"] is not None]
-        ratios = [
-            a["platform_peak"] / (a["vehicle_peak"] + float(bounds[j]))
-            for j, a in enumerate(ax)
-            if a["platform_peak"] is not None and a["vehicle_peak"] is not None
-        ]
-        lines.append(
-            f"| {case} | {rate} | {name} | {nr} | {co} | "
-            f"{_fmt(100 * max(fs) if fs else None, '.1f')} % | "
-            f"{_fmt(100 * max(ms) if ms else None, '.1f')} % | "
-            f"{_fmt(max(ratios) if ratios else None)} | {_fmt(e['workspace']['stroke_use'])} |"
-        )
-    g = out["goals"]
-    lines += [
-        "",
-        f"Goal 1 (peaks): {g['peaks']['violations']} violations, worst "
-        f"{json.dumps(g['peaks']['worst'])}",
-        "Goal 2 (heave): " + json.dumps(g["heave"]["by_set"]),
-        "Goal 3 (false cues): " + json.dumps(g["false_cues"]["false_share"]),
-        "Goal 4 (OMCT roll->roll): " + json.dumps(g["omct"]),
-    ]
-    return "\n".join(lines)
 
 
 if __name__ == "__main__":
