@@ -67,8 +67,12 @@ mean, the reductions ``1 - mean_mpc / mean_best`` of ``mpc`` and ``mpc-preview``
 stroke use against the best classical set's, their violations and the pass/fail flags (see
 ``benchmarks/cueing_report.py``).
 
-Progress goes to stderr, one line per case; the JSON to stdout or ``--out``. ``--quick`` runs
-a short subset (two sea cases at every rate and two manoeuvres, 60 s) for a smoke run.
+Progress goes to stderr, one line per case, and at the end the side-by-side tables; the JSON
+to stdout or ``--out``. ``--quick`` runs a short subset (two sea cases at every rate and two
+manoeuvres, 60 s) for a smoke run; the OMCT points run in full even then (each point skips the
+transient its washout's poles call for: about 130 s of the chain at 0.4 rad/s for the optimal
+washout, and for a washout that gives no poles, the vestibular models' bound,
+:mod:`seacue.tools.omctwashout`).
 """
 
 from __future__ import annotations
@@ -439,12 +443,14 @@ def goals(results: dict[str, Any]) -> dict[str, Any]:
 OMCT_OMEGAS = tuple(10.0 ** (-1.0 + 0.2 * k) for k in (3, 4, 5, 6))
 
 
-def _omct_washout(name: str, geometry: StewartGeometry, dt: float) -> Any:
+def omct_washout(name: str, geometry: StewartGeometry, dt: float) -> Any:
+    """The washout of set ``name`` at ``dt`` [s] for ``geometry`` (an OMCT washout factory
+    with ``functools.partial``)."""
     return make_washout(name, dt, geometry)[0]
 
 
-def omct_rate(name: str, rate_hz: float) -> float:
-    """The rate the OMCT of set ``name`` runs at: the MPC's 100 Hz, else ``rate_hz``."""
+def omct_rate(name: str, rate_hz: float | None) -> float | None:
+    """The rate the OMCT of set ``name`` runs at [Hz]: the MPC's 100 Hz, else ``rate_hz``."""
     return COMPARE_RATE_HZ if name in MPC_SETS else rate_hz
 
 
@@ -460,7 +466,7 @@ def omct_goal(rate_hz: float, name: str = "ship") -> dict[str, Any]:
         cfg = dataclasses.replace(cfg, washout=CLASSICAL_PRESETS[name])
     setup = omct_setup(cfg, preset=name, rate_hz=rate_hz)
     if name not in CLASSICAL_PRESETS:
-        factory = functools.partial(_omct_washout, name, setup.geometry)
+        factory = functools.partial(omct_washout, name, setup.geometry)
         setup = dataclasses.replace(setup, washout=factory)
     points = []
     for omega in OMCT_OMEGAS:

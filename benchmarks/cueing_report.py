@@ -260,7 +260,7 @@ def side_by_side(out: dict[str, Any]) -> str:
             " ".join(_fmt(ax[a][k], spec) for a in AXES)
             for k, spec in (
                 ("nrmse", ".2f"),
-                ("rmse", ".3f"),
+                ("rmse", ".2g"),
                 ("correlation", ".2f"),
                 ("lag_s", ".2f"),
                 ("phase_deg", ".0f"),
@@ -326,8 +326,8 @@ def mpc_goal_line(g: dict[str, Any]) -> str:
             continue
         red = None if r["reduction"] is None else 100 * r["reduction"]
         parts.append(
-            f"{name}: {_fmt(r['mean_nrmse'], '.3f')} ({_fmt(red, '.1f')}"
-            f" % less, goal {100 * r['goal_reduction']:.0f} %), stroke use "
+            f"{name}: {_fmt(r['mean_nrmse'], '.3f')} (reduction {_fmt(red, '.1f')} %, goal "
+            f"{100 * r['goal_reduction']:.0f} %), stroke use "
             f"{_fmt(r['stroke_use'])}, violations {r['violations']}: "
             + ("met" if r["met"] else "not met")
         )

@@ -509,7 +509,10 @@ def test_comparison_and_its_tables_by_hand(bench):
     assert "| mpc-preview | 60.0 % | 1.0 % | 10.0 % | 5.0 % | 1.02 | 0.48 |" in text
     assert "1 (7)" in text and "30, 1, 1.50 / 4.00" in text
     assert "Skipped (the MPC runs at 100 Hz only): mpc at 500 Hz (1 case runs)" in text
-    assert "Goal 5 (MPC): best classical ship" in text and "mpc-preview: 0.423 (40.4 % less" in text
+    assert (
+        "Goal 5 (MPC): best classical ship" in text
+        and "mpc-preview: 0.423 (reduction 40.4 %, goal 40 %)" in text
+    )
     assert text in bench.markdown(out)
 
 
