@@ -51,6 +51,9 @@ LAYER_NAMES = ("core", "models", "link", "sims", "service", "tools", "face")
 WITHIN_LAYER: set[tuple[str, str]] = {
     ("cueing", "vestibular"),  # an optimal or MPC washout builds on the perception models
 }
+#: Modules allowed one more package of their layer: the MPC washout constrains the actuator
+#: lengths through the rig's inverse kinematics; the other washouts know nothing of the rig.
+WITHIN_LAYER_MODULES: set[tuple[str, str]] = {("seacue.cueing.mpc", "platform")}
 
 
 def _modules() -> dict[str, Path]:
@@ -111,6 +114,8 @@ def _allowed(src: str, dst: str) -> bool:
     la, lb = LAYERS[a], LAYERS[b]
     if la == lb and la in (0, len(LAYER_NAMES) - 1):
         return True  # the core modules build on one another (cycles are checked apart)
+    if la == lb and (src, b) in WITHIN_LAYER_MODULES:
+        return True
     return lb < la or (la == lb and (a, b) in WITHIN_LAYER)
 
 
@@ -187,5 +192,6 @@ def test_layer_rule_rejects_an_upward_import() -> None:
     assert not _allowed("seacue.cueing.classical", "seacue.platform.kinematics")
     assert _allowed("seacue.service.runner", "seacue.cueing.classical")
     assert _allowed("seacue.cueing.classical", "seacue.vestibular.models")
+    assert _allowed("seacue.cueing.mpc", "seacue.platform.kinematics")
     assert not _allowed("seacue.vestibular.models", "seacue.cueing.classical")
     assert not _allowed("seacue.imu.readers", "seacue.rigsim.native")

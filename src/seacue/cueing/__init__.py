@@ -6,6 +6,9 @@
 - :class:`OptimalWashout` with :class:`OptimalParams`: the LQ optimal washout (Sivan,
   Ish-Shalom & Huang 1982; Reid & Nahon 1985), linear filters per channel pair designed from
   the vestibular models.
+- :class:`MPCWashout` with :class:`MPCParams`: the model-predictive washout (a QP per sample
+  over the vestibular models and the platform's kinematics, with workspace and actuator-length
+  constraints, wave preview, and a classical fallback).
 - :mod:`seacue.filters`: the discrete filter blocks they are built from.
 - :mod:`seacue.tools.evaluate`: perceived error and workspace use of a washout on a motion.
 """
@@ -17,6 +20,7 @@ from seacue.cueing.classical import (
     ClassicalParams,
     ClassicalWashout,
 )
+from seacue.cueing.mpc import MPCParams, MPCWashout
 from seacue.cueing.optimal import OptimalParams, OptimalWashout
 from seacue.filters import ContinuousFilter, FilterBank
 
@@ -28,6 +32,8 @@ __all__ = [
     "ClassicalWashout",
     "ContinuousFilter",
     "FilterBank",
+    "MPCParams",
+    "MPCWashout",
     "OptimalParams",
     "OptimalWashout",
 ]
