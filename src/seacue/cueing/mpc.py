@@ -14,12 +14,18 @@ Cost (weights of :class:`MPCParams`, every node ``k = 1 ... N`` weighted by its 
         + u_{k-1}^T W_u u_{k-1}\\Big] + \\sum_k \\frac{(u_k - u_{k-1})^T W_j (u_k - u_{k-1})}{h_k}
         + \\rho_1 \\sigma + \\rho_2 \\sigma^2
 
-with ``y`` the perceived signals on the platform, ``y^v`` the vehicle's (the same vestibular
+plus the terminal cost ``sum_i (p_N, v_N)_i^T P_i (p_N, v_N)_i`` and, when the vehicle's
+attitude is given, ``sum_k h_k w_a |(phi, theta)_k - (phi, theta)^v_k|^2``; with ``y`` the
+perceived signals on the platform, ``y^v`` the vehicle's (the same vestibular
 models run on the vehicle's motion, from their present state), ``p`` and ``v`` the platform's
 pose and velocity (the washout towards neutral), ``u`` the input and its change (the jerk term,
 ``u_{-1}`` the input applied last); ``W_e`` is the inverse square of the perception thresholds
 (Reid & Nahon 1985) times ``error_weight``, so that an error at threshold costs the same in
-every sense.
+every sense. ``P_i`` is the discrete Riccati solution of the DOF's double integrator with the
+washout weights on its state and, on its acceleration, the weight of the perceived error it
+causes: the cost of bringing the platform to rest after the horizon. Without it a 1.5 s
+horizon does not see what a drift costs (measured: on a rig with a 5.8 m stroke, the
+platform drifted 5 m in 40 s), and the constraints alone would wash the platform out.
 
 Constraints, at every node: pose within ``pose_limit``, velocity within ``velocity_limit``;
 every actuator length within the stroke band that ``stroke_use_max`` leaves (0 = neutral, 1 =
@@ -71,6 +77,7 @@ import math
 import os
 import sys
 import time
+from collections import deque
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -90,6 +97,9 @@ from seacue.vestibular.thresholds import REID_NAHON_1985
 __all__ = ["MPCParams", "MPCWashout"]
 
 log = logging.getLogger(__name__)
+
+#: How many samples' timings :attr:`MPCWashout.stats` keeps (the latest).
+TIMING_SAMPLES = 1_000_000
 
 Vec3 = tuple[float, float, float]
 Vec6 = tuple[float, float, float, float, float, float]
@@ -112,6 +122,11 @@ class MPCParams:
         Washout towards neutral: displacement [m^-2 s^-1], velocity [(m/s)^-2 s^-1].
     angle_weight, angular_velocity_weight : (float, float, float)
         The same for the rotations [rad^-2 s^-1], [(rad/s)^-2 s^-1].
+    attitude_weight : (float, float)
+        On the platform's roll and pitch against the vehicle's (when the attitude is given)
+        [rad^-2 s^-1]: on a ship the rider sees the horizon roll and pitch with the bridge's
+        windows, so the platform keeps the ship's attitude and renders the specific force
+        the tilt does not give by translation.
     accel_weight, angular_accel_weight : (float, float, float)
         Input weights [(m/s^2)^-2 s^-1], [(rad/s^2)^-2 s^-1].
     jerk_weight, angular_jerk_weight : (float, float, float)
@@ -144,18 +159,27 @@ class MPCParams:
 
     Notes
     -----
-    Defaults: the threshold weights make an error at threshold cost the same on every axis;
-    the washout, input and jerk weights are seacue's, chosen on the cueing benchmark's ship
-    cases at 100 Hz (``benchmarks/cueing.py``, see docs/cueing.md for the figures) so that the
-    platform returns to neutral within a few seconds after a sustained input and the input is
-    smooth; the limits are those of the default rig (``StewartGeometry.default()``: 0.4 m/s
-    actuator speed, 4 m/s^2 acceleration) with a margin; ``stroke_use_max`` 0.85 keeps the peak
-    stroke use below the classical ship set's in rough seas (0.91).
+    Defaults (seacue's; no published weight set for this plant could be confirmed here): the
+    threshold weights make an error at threshold cost the same on every axis; on top of them
+    the rotations weigh 10 (a false rotation cue on a ship, whose rates are small, is worse
+    than a missing translation) and heave 0.3 (the wave heave needs metres of stroke: chasing
+    it costs the stroke the other axes need; measured without the terminal cost below, on the
+    moderate beam sea of the
+    bulk carrier, 90 s, mean nRMSE 0.44 with heave at 1 and 0.41 at 0.3, yaw 0.39 -> 0.22),
+    attitude weight 1e6 (p and q nRMSE 0.29 at 1e5, 0.10-0.15 at 1e6), washout and input weights
+    chosen on the cueing benchmark's ship cases at 100 Hz (``benchmarks/cueing.py``; the
+    figures are in docs/cueing.md) so that the platform returns to neutral after a sustained
+    input and the input is smooth. The limits are those of the default rig
+    (``StewartGeometry.default()``: 0.4 m/s actuator speed, 4 m/s^2 acceleration) with a
+    margin; ``stroke_use_max`` 0.85 keeps the peak stroke use under the classical ship set's
+    in rough seas (0.91).
     """
 
     horizon_s: float = field(default=1.5, metadata=spec("s", 0.2, 20.0))
     step_s: float = field(default=0.1, metadata=spec("s", 1e-3, 2.0))
-    error_weight: Vec6 = field(default=(1.0, 1.0, 1.0, 1.0, 1.0, 1.0), metadata=_axes("", 0, 1e6))
+    error_weight: Vec6 = field(
+        default=(1.0, 1.0, 0.3, 10.0, 10.0, 10.0), metadata=_axes("", 0, 1e6)
+    )
     position_weight: Vec3 = field(default=(2.0, 2.0, 2.0), metadata=_axes("m^-2 s^-1", 0, 1e6))
     velocity_weight: Vec3 = field(default=(1.0, 1.0, 1.0), metadata=_axes("(m/s)^-2 s^-1", 0, 1e6))
     angle_weight: Vec3 = field(default=(0.5, 0.5, 0.5), metadata=_axes("rad^-2 s^-1", 0, 1e6))
@@ -169,7 +193,7 @@ class MPCParams:
         default=(0.01, 0.01, 0.01), metadata=_axes("(rad/s^2)^-2 s^-1", 0, 1e6)
     )
     attitude_weight: tuple[float, float] = field(
-        default=(0.0, 0.0), metadata=spec("rad^-2 s^-1", 0, 1e8, broadcast=True)
+        default=(1e6, 1e6), metadata=spec("rad^-2 s^-1", 0, 1e9, broadcast=True)
     )
     jerk_weight: Vec3 = field(default=(1e-4, 1e-4, 1e-4), metadata=_axes("(m/s^3)^-2 s^-1", 0, 1e6))
     angular_jerk_weight: Vec3 = field(
@@ -273,8 +297,9 @@ class MPCWashout:
     roll, pitch, yaw]`` [m, rad] one sample ahead (the pose the platform reaches at the end of
     the sample under the input applied now). ``stats``: ``solves``, ``fallbacks`` (samples
     output by the fallback), ``failures`` (solver status), ``overruns`` (time budget),
-    ``violation_max`` (the largest slack used [m or rad]), ``solve_s`` (the time of every
-    solve [s]).
+    ``violation_max`` (the largest slack used [m or rad]), and of the latest
+    :data:`TIMING_SAMPLES` samples ``solve_s`` (each sample's optimisation: the reference, the
+    constraint linearisation and the QP [s]) and ``qp_s`` (the QP solver's call alone [s]).
     """
 
     uses_preview = True
@@ -364,6 +389,7 @@ class MPCWashout:
         nu = N_INPUTS * n
         dif = (np.eye(nu) - np.eye(nu, k=-N_INPUTS)) @ mb
         wjb = np.kron(1.0 / h, wj)
+        term = self._terminal(err, wp, wv, wu)
         nv = N_INPUTS * nb
         # parameters: x0, the reference (6 N), the last input, per constrained node the
         # length Jacobian (36, row-major) and the lengths' constant (6)
@@ -400,6 +426,16 @@ class MPCWashout:
             + ca.dot(ca.DM(wvb) * vel, vel)
             + ca.dot(ca.DM(np.diag(mb.T @ (wub[:, None] * mb))) * vb, vb)
             + ca.dot(ca.DM(wjb) * jerk, jerk)
+            + sum(
+                ca.mtimes(
+                    [
+                        ca.vertcat(pose[-6 + i], vel[-6 + i]).T,
+                        ca.DM(term[i]),
+                        ca.vertcat(pose[-6 + i], vel[-6 + i]),
+                    ]
+                )
+                for i in range(6)
+            )
             + p.slack_weight * slack
             + p.slack_weight**2 * slack**2
         )
@@ -436,6 +472,28 @@ class MPCWashout:
         self._n_par = n_par
         self._nv = nv
 
+    def _terminal(
+        self, err: FloatArray, wp: FloatArray, wv: FloatArray, wu: FloatArray
+    ) -> list[FloatArray]:
+        """The terminal cost per DOF (2 x 2 on its pose and velocity at the horizon's end):
+        the value function of returning it to rest beyond the horizon, the discrete Riccati
+        solution for the DOF's double integrator at ``step_s`` with the state weights of the
+        washout (``wp``, ``wv``) and, on its acceleration, the input weight plus the weight of
+        the perceived error it causes (the otolith's for a translation, the canal's for a
+        rotation: braking is felt). Without it, a short horizon does not see what a drift
+        costs, and the platform is washed out only by the constraints."""
+        from scipy.linalg import solve_discrete_are
+
+        h = self.params.step_s
+        a = np.array([[1.0, h], [0.0, 1.0]])
+        b = np.array([[0.5 * h * h], [h]])
+        out = []
+        for i in range(6):
+            q = h * np.diag([wp[i], wv[i]]) + 1e-9 * np.eye(2)
+            r = np.array([[h * (err[i] + wu[i])]])
+            out.append(np.asarray(solve_discrete_are(a, b, q, r), dtype=np.float64))
+        return out
+
     def reset(self) -> None:
         """Back to neutral, at rest, with the vestibular states zero."""
         self._x = np.zeros(N_STATES)
@@ -456,7 +514,8 @@ class MPCWashout:
             "failures": 0,
             "overruns": 0,
             "violation_max": 0.0,
-            "solve_s": [],
+            "solve_s": deque(maxlen=TIMING_SAMPLES),
+            "qp_s": deque(maxlen=TIMING_SAMPLES),
         }
 
     # -- one sample -----------------------------------------------------------------------------
@@ -515,8 +574,10 @@ class MPCWashout:
         if self.inject_failures > 0:
             self.inject_failures -= 1
             return None, 0.0
+        t0 = time.perf_counter()
         try:
             res = self._solver(**args)
+            self.stats["qp_s"].append(time.perf_counter() - t0)
         except RuntimeError as exc:  # casadi reports a solver error as RuntimeError
             log.warning("mpc: the QP solver raised: %s", exc)
             return None, 0.0
@@ -540,9 +601,9 @@ class MPCWashout:
         m = self.model
         n = m.n
         fb_pose = self.fallback.step(f, omega, euler)
+        t0 = time.perf_counter()
         yref, _ = m.reference(self._z, wref)
         x0 = self._x
-        t0 = time.perf_counter()
         u, slack = self._solve(x0, yref, att)
         took = time.perf_counter() - t0
         st = self.stats
