@@ -283,6 +283,10 @@ class _PreviewRun:
         return np.asarray(self.washout.run(f_body, omega_body, euler, preview=True))
 
 
+#: The MPC's time budget offline [s] (see :func:`make_washout`).
+OFFLINE_BUDGET_S = 1.0
+
+
 def make_washout(name: str, dt: float, geometry: StewartGeometry | None = None) -> tuple[Any, str]:
     """The washout of set ``name`` (:data:`SETS`) at ``dt`` [s] with a ``run`` method, and which
     it is (``"compiled"``, ``"compiled-step"``, ``"python"`` or ``"mpc"``). ``geometry``: the
@@ -290,9 +294,11 @@ def make_washout(name: str, dt: float, geometry: StewartGeometry | None = None) 
     if name == "optimal":
         return OptimalWashout(None, dt), "python"
     if name in MPC_SETS:
-        from seacue.cueing.mpc import MPCWashout
+        from seacue.cueing.mpc import MPCParams, MPCWashout
 
-        mpc = MPCWashout(None, dt, geometry=geometry)
+        # Offline, the cue is what is compared: no solve falls back for being late on a
+        # shared machine (the real-time figures are benchmarks/mpc.py's and `seacue run`'s).
+        mpc = MPCWashout(MPCParams(time_budget_s=OFFLINE_BUDGET_S), dt, geometry=geometry)
         return (mpc if name == "mpc" else _PreviewRun(mpc)), "mpc"
     if name not in CLASSICAL_PRESETS:
         raise ValueError(f"unknown set {name!r}; valid: {', '.join(SETS)}")

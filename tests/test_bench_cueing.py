@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from seacue.cueing.classical import ClassicalWashout
+from seacue.cueing.mpc import MPCParams
 from seacue.cueing.optimal import OptimalParams, OptimalWashout
 from seacue.cueing.presets import CLASSICAL_PRESETS
 from seacue.platform import StewartGeometry
@@ -308,7 +309,10 @@ class _StandInMPC:
 
 @pytest.fixture
 def stand_in_mpc(monkeypatch):
+    import seacue.cueing.mpc as real
+
     mod = types.ModuleType("seacue.cueing.mpc")
+    mod.__dict__.update(real.__dict__)  # MPCParams and what its fields' types name
     mod.MPCWashout = _StandInMPC  # type: ignore[attr-defined]
     monkeypatch.setitem(sys.modules, "seacue.cueing.mpc", mod)
     _StandInMPC.made = []
@@ -320,7 +324,8 @@ def test_mpc_sets_call_the_mpc_with_and_without_preview(bench, stand_in_mpc):
     geom = StewartGeometry.default()
     mpc, kind = bench.make_washout("mpc", 0.01, geom)
     assert kind == "mpc" and isinstance(mpc, stand_in_mpc) and mpc.geometry is geom
-    assert mpc.params is None and mpc.dt == 0.01  # the defaults
+    # the defaults but the time budget: offline nothing falls back for being late
+    assert mpc.params == MPCParams(time_budget_s=bench.OFFLINE_BUDGET_S) and mpc.dt == 0.01
     pv, _ = bench.make_washout("mpc-preview", 0.01, geom)
     ref = OptimalWashout(None, 0.01).run(f, w)
     np.testing.assert_array_equal(mpc.run(f, w, e), ref)
