@@ -28,15 +28,16 @@ horizon does not see what a drift costs (measured: on a rig with a 5.8 m stroke,
 platform drifted 5 m in 40 s), and the constraints alone would wash the platform out.
 
 Constraints, at every node: pose within ``pose_limit``, velocity within ``velocity_limit``;
-every actuator length within the stroke band that ``stroke_use_max`` leaves (0 = neutral, 1 =
-an end of the stroke, :meth:`seacue.platform.workspace.Workspace.stroke_use`), through the
+every actuator length within the stroke band that ``stroke_use_max`` leaves (0 = neutral,
+1 = an end of the stroke, :meth:`seacue.platform.workspace.Workspace.stroke_use`), through the
 inverse kinematics linearised about the previous solution's predicted pose at that node
 (``l(p) ~ l(p^*) + J(p^*)(p - p^*)``, :func:`seacue.platform.kinematics.length_jacobian`; the
-first solve linearises about neutral); inputs within ``accel_limit`` / ``angular_accel_limit``
-(simple bounds). The pose, velocity and length constraints are softened by one slack
-``sigma >= 0`` with a large exact penalty (``rho_1``), so that the problem is always feasible:
-a state the constraints cannot hold (after a disturbance) is steered back at the least
-violation instead of failing.
+first solve linearises about neutral), and every actuator speed ``J(p^*) p'`` within
+``actuator_speed_use_max`` of the rig's ``max_velocity``; inputs within ``accel_limit`` /
+``angular_accel_limit`` (simple bounds). The pose, velocity, length and speed constraints are
+softened by one slack ``sigma >= 0`` with a large exact penalty (``rho_1``), so that the
+problem is always feasible: a state the constraints cannot hold (after a disturbance) is
+steered back at the least violation instead of failing.
 
 The problem is condensed (states eliminated): ``6 N + 1`` variables and ``36 N`` rows, the
 Hessian constant (built once), the gradient, the bounds and the length rows updated per
@@ -145,6 +146,10 @@ class MPCParams:
         Platform angular acceleration bound [deg/s^2].
     stroke_use_max : float
         Largest stroke use the length constraints allow [-] (1 = the stroke's ends).
+    actuator_speed_use_max : float
+        Largest actuator speed as a fraction of the rig's ``max_velocity`` [-]: a servo that
+        lags ``tau`` behind set-points arriving every ``dt`` is asked ``v (1 + dt / tau)``
+        right after each (the mock rig: 20 ms, 10 ms: 1.5 v), so 0.5 keeps a margin.
     head_position_m : (float, float, float)
         Where the rider's head is, platform frame FRD [m] (the metric's default point).
     slack_weight : float
@@ -210,6 +215,7 @@ class MPCParams:
         default=(200.0, 200.0, 200.0), metadata=_axes("deg/s^2", 0.1, 1e5)
     )
     stroke_use_max: float = field(default=0.85, metadata=spec("", 0.05, 1.0))
+    actuator_speed_use_max: float = field(default=0.5, metadata=spec("", 0.01, 1.0))
     head_position_m: Vec3 = field(default=(0.0, 0.0, -1.0), metadata=_axes("m", -5.0, 5.0))
     slack_weight: float = field(default=1e4, metadata=spec("", 1.0, 1e9))
     time_budget_s: float = field(default=0.008, metadata=spec("s", 1e-5, 10.0))
@@ -229,6 +235,22 @@ class MPCParams:
 
         Unknown keys raise, naming the valid ones."""
         return replace_params(cls() if base is None else base, values, "mpc")
+
+
+def gravity_remainder(euler: ArrayLike) -> FloatArray:
+    """What the tilt ``(roll, pitch)`` of ``euler`` (..., 3) [rad] gives of gravity beyond the
+    prediction model's first order: ``f_g(phi, theta) - (g theta, -g phi, -g)`` (..., 3)
+    [m/s^2] (:func:`seacue.cueing.classical.gravity_specific_force`).
+
+    A platform holding the vehicle's attitude feels it as the vehicle does, so it is taken off
+    the vehicle's reference: else a list of 5 deg (``g (1 - cos 5 deg) = 0.037 m/s^2`` on
+    ``f_z``) would read as a sustained heave acceleration to render."""
+    from seacue.cueing.classical import gravity_specific_force
+
+    e = np.asarray(euler, dtype=np.float64)
+    roll, pitch = e[..., 0], e[..., 1]
+    lin = np.stack([G * pitch, -G * roll, np.full_like(roll, -G)], -1)
+    return np.asarray(gravity_specific_force(roll, pitch) - lin, dtype=np.float64)
 
 
 @contextlib.contextmanager
@@ -447,6 +469,7 @@ class MPCWashout:
             rows.append(pose[6 * k : 6 * k + 6])
             rows.append(vel[6 * k : 6 * k + 6])
             rows.append(ca.mtimes(jac, pose[6 * k : 6 * k + 6]) + const)
+            rows.append(ca.mtimes(jac, vel[6 * k : 6 * k + 6]))  # the actuator speeds
         g = ca.vertcat(*rows)
         self._solver = ca.qpsol(
             "mpc_washout",
@@ -461,8 +484,9 @@ class MPCWashout:
         home = self.geometry.home_lengths
         lo, hi = self.geometry.stroke
         s = p.stroke_use_max
-        upper = np.tile(np.concatenate([lim_p, lim_v, home + s * (hi - home)]), nc)
-        lower = np.tile(np.concatenate([-lim_p, -lim_v, home - s * (home - lo)]), nc)
+        speed = np.full(6, p.actuator_speed_use_max * self.geometry.max_velocity)
+        upper = np.tile(np.concatenate([lim_p, lim_v, home + s * (hi - home), speed]), nc)
+        lower = np.tile(np.concatenate([-lim_p, -lim_v, home - s * (home - lo), -speed]), nc)
         inf = np.full(upper.size, np.inf)
         self._ubg = np.concatenate([upper, inf])
         self._lbg = np.concatenate([-inf, lower])
@@ -524,14 +548,19 @@ class MPCWashout:
         """The prediction intervals' midpoints after now [s]."""
         return np.asarray(self.model.times - 0.5 * self.model.h)
 
-    def _reference_inputs(self, w_now: FloatArray, preview: VehicleMotion | None) -> FloatArray:
+    def _reference_inputs(
+        self, w_now: FloatArray, preview: VehicleMotion | None, attitude: bool
+    ) -> FloatArray:
         """The vehicle's input (N, 6) over the intervals: held, or the preview's at each
-        interval's midpoint (the first interval always the present sample's)."""
+        interval's midpoint (the first interval always the present sample's); with
+        ``attitude``, less :func:`gravity_remainder` of the preview's attitude."""
         n = self.model.n
         w = np.tile(w_now, (n, 1))
         if preview is not None:
             mids = self._mids()[1:]
             f = preview.f_body - self._rest[:3]
+            if attitude:
+                f = f - gravity_remainder(preview.euler)
             om = preview.omega_body
             for j in range(3):
                 w[1:, j] = np.interp(mids, preview.t, f[:, j])
@@ -689,11 +718,13 @@ class MPCWashout:
             e = np.asarray(euler, dtype=np.float64)
             if e.shape != (3,):
                 raise SeacueError(f"euler must have shape (3,), got {e.shape}")
+            w[:3] -= gravity_remainder(e)
             att = np.tile(e[:2], (self.model.n, 1))
             if preview is not None:
                 for j in range(2):
                     att[:, j] = np.interp(self.model.times, preview.t, preview.euler[:, j])
-        return self._advance(w, f, om, euler, self._reference_inputs(w, preview), att)
+        wref = self._reference_inputs(w, preview, att is not None)
+        return self._advance(w, f, om, euler, wref, att)
 
     def run(
         self,
@@ -715,6 +746,8 @@ class MPCWashout:
         if e is not None and e.shape != f.shape:
             raise SeacueError(f"euler must have shape {f.shape}, got {e.shape}")
         w_all = np.hstack([f, om]) - self._rest
+        if e is not None:
+            w_all[:, :3] -= gravity_remainder(e)
         self.reset()
         n = f.shape[0]
         grid = np.arange(n, dtype=np.float64)
