@@ -28,8 +28,15 @@ from seacue.config import (
     spec,
 )
 from seacue.config import from_table as _from_table
+from seacue.cueing.mpc import MPCParams
+from seacue.cueing.optimal import OptimalParams
 from seacue.cueing.params import ClassicalParams
-from seacue.cueing.presets import CLASSICAL_PRESETS, classical_params_from_table
+from seacue.cueing.presets import (
+    ALGORITHMS,
+    CLASSICAL_PRESETS,
+    WashoutChoice,
+    washout_choice_from_table,
+)
 from seacue.errors import ConfigError, SeacueError
 from seacue.link.moog import MoogConfig
 from seacue.link.registry import PROTOCOLS
@@ -51,6 +58,7 @@ __all__ = [
     "ServiceConfig",
     "SourceSettings",
     "TelemetrySettings",
+    "WashoutChoice",
     "load_config",
     "parse_config",
     "parse_rig_tables",
@@ -230,6 +238,15 @@ class ServiceConfig:
     """The whole configuration (see :data:`EXAMPLE_CONFIG` for every key); the scalar
     fields are the ``[service]`` table.
 
+    The ``[washout]`` table is four fields: ``washout`` (the classical set, preset and
+    ``[washout.classical]``; what most readers of the config want, and the model-predictive
+    washout's fallback), ``washout_algorithm`` (``washout.algorithm``), ``washout_optimal``
+    (``[washout.optimal]``) and ``washout_mpc`` (``[washout.mpc]``). :attr:`washout_choice`
+    gathers them into one :class:`~seacue.cueing.presets.WashoutChoice` whose ``classical``
+    is the ``washout`` object itself, so that ``dataclasses.replace(cfg, washout=...)`` changes
+    the classical set for every algorithm and nothing can disagree;
+    :meth:`with_washout` sets all four from a choice.
+
     Raises
     ------
     ConfigError
@@ -246,6 +263,11 @@ class ServiceConfig:
     cpu: int = field(default=-1, metadata=spec("", -1, 1023))
     source: SourceSettings = field(default_factory=SourceSettings)
     washout: ClassicalParams = field(default_factory=lambda: CLASSICAL_PRESETS["ship"])
+    washout_algorithm: str = "classical"
+    washout_optimal: OptimalParams = field(default_factory=OptimalParams)
+    washout_mpc: MPCParams = field(default_factory=MPCParams)
+    #: the classical preset the ``washout`` set started from (for names in reports)
+    washout_preset: str = "ship"
     geometry: StewartGeometry = field(default_factory=StewartGeometry.default)
     moog: MoogConfig = field(default_factory=MoogConfig)
     template: TemplateConfig = field(default_factory=TemplateConfig)
@@ -261,6 +283,11 @@ class ServiceConfig:
 
     def __post_init__(self) -> None:
         check_fields(self, "service")
+        if self.washout_algorithm not in ALGORITHMS:
+            raise ConfigError(
+                f"washout.algorithm: {self.washout_algorithm!r} is not one of "
+                f"{', '.join(ALGORITHMS)}"
+            )
         if self.mock_rig:  # the mock rig's module only when a [mock_rig] table is given
             from seacue.rigsim.actuators import MockRigParams
 
@@ -277,6 +304,29 @@ class ServiceConfig:
     def dt(self) -> float:
         """Tick period [s]."""
         return 1.0 / self.rate_hz
+
+    @property
+    def washout_choice(self) -> WashoutChoice:
+        """The ``[washout]`` table as one :class:`~seacue.cueing.presets.WashoutChoice` (its
+        ``classical`` is :attr:`washout`)."""
+        return WashoutChoice(
+            self.washout_algorithm,
+            self.washout,
+            self.washout_optimal,
+            self.washout_mpc,
+            self.washout_preset,
+        )
+
+    def with_washout(self, choice: WashoutChoice) -> ServiceConfig:
+        """This config with the washout ``choice`` (all four washout fields)."""
+        return replace(
+            self,
+            washout=choice.classical,
+            washout_algorithm=choice.algorithm,
+            washout_optimal=choice.optimal,
+            washout_mpc=choice.mpc,
+            washout_preset=choice.preset,
+        )
 
     def with_overrides(
         self,
@@ -414,7 +464,12 @@ def parse_config(doc: dict[str, Any], origin: str = "<config>", text: str = "") 
     check_keys(doc, TABLES, f)
     kw = read_table(ServiceConfig, _table(doc, "service", f), f"{f}: service")
     kw["source"] = _source(doc, f)
-    kw["washout"] = classical_params_from_table(_table(doc, "washout", f), f"{f}: washout")
+    choice = washout_choice_from_table(_table(doc, "washout", f), f"{f}: washout")
+    kw["washout"] = choice.classical
+    kw["washout_algorithm"] = choice.algorithm
+    kw["washout_optimal"] = choice.optimal
+    kw["washout_mpc"] = choice.mpc
+    kw["washout_preset"] = choice.preset
     kw.update(parse_rig_tables(doc, f))
     w = f"{f}: link"
     ln = read_table(LinkSettings, _table(doc, "link", f), w)

@@ -16,11 +16,12 @@ import logging
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
 from seacue.arrays import FloatArray
+from seacue.motion import VehicleMotion
 from seacue.service.config import ServiceConfig
 from seacue.service.runstats import RunStats
 from seacue.service.sources import Sample
@@ -35,7 +36,9 @@ WASHOUT_POSE_MAX = (2.0, 2.0, 2.0, 1.0, 1.0, 1.0)
 
 
 class Washout(Protocol):
-    """What the service needs of a washout (the Python or the compiled classical one)."""
+    """What the service needs of a washout (any of the common contract: the classical one,
+    Python or compiled, the optimal and the model-predictive; the last also takes
+    ``preview=`` in ``step``)."""
 
     def step(self, f_body: FloatArray, omega_body: FloatArray, euler: FloatArray) -> FloatArray:
         """One sample -> pose (6,) [m, rad]."""
@@ -130,6 +133,7 @@ class CueShaper:
         running: bool,
         stopping: bool,
         failed: bool,
+        preview: Callable[[], VehicleMotion | None] | None = None,
     ) -> FloatArray:
         """The cue pose (washout times the cue gain) before limits [m, rad].
 
@@ -151,6 +155,9 @@ class CueShaper:
             A stop was requested (fade out over the park fade).
         failed : bool
             An internal error happened: no washout step, the last good cue fades out.
+        preview : callable, optional
+            For a washout that takes a preview: called on each tick the washout steps, its
+            result (a VehicleMotion or None) passed as ``step(..., preview=)``.
         """
         src = self._source
         broken = now < self._washout_bad_until
@@ -177,7 +184,7 @@ class CueShaper:
             return gain * self._last_cue
         if gain <= 0.0 or sample is None:
             if not self._washout_clean:
-                washout.reset()
+                self._reset(washout)
                 self._washout_clean = True
             self._cue_t0 = None
             return np.zeros(6)
@@ -188,7 +195,11 @@ class CueShaper:
             pose = np.asarray(self._cue_fn(now - self._cue_t0), dtype=np.float64)
         else:
             f, w, e = sample
-            pose = washout.step(f, w, e)
+            if preview is None:
+                pose = washout.step(f, w, e)
+            else:
+                stepper: Any = washout  # one that takes a preview (uses_preview)
+                pose = np.asarray(stepper.step(f, w, e, preview=preview()), dtype=np.float64)
         if not plausible_pose(pose):
             # A filter state gone non-finite or absurd: discard it, reset the washout and fade
             # through the stale-source path (the cue comes back from rest).
@@ -199,9 +210,14 @@ class CueShaper:
                 np.round(pose, 4).tolist(),
                 self.stats.washout_resets,
             )
-            washout.reset()
+            self._reset(washout)
             self._washout_clean = True
             self._washout_bad_until = now + src.fade_s + src.stale_s
             return gain * self._last_cue
         self._last_cue = pose
         return gain * pose
+
+    def _reset(self, washout: Washout) -> None:
+        """Reset the washout, its counters (if it keeps any) added to the run's first."""
+        self.stats.washout.absorb(getattr(washout, "stats", None))
+        washout.reset()

@@ -70,9 +70,19 @@ specific_force = "measured" # or "gravity", "gravity+centripetal" for logs witho
 acc_sign = 1.0
 
 [washout]
-preset = "ship"            # "ship" (attitude channel), "ship-classical", "flight"
+algorithm = "classical"    # "classical" (filters), "optimal" (LQ-designed filters) or "mpc"
+                           # (model-predictive, with workspace constraints; docs/cueing.md)
+preset = "ship"            # "ship" (attitude channel), "ship-classical", "flight"; the
+                           # classical set, also the fallback of "mpc"
 # [washout.classical]      # any ClassicalParams field overrides the preset (docs/config.md)
 # tilt_rate_limit_deg = 3.0
+# [washout.optimal]        # any OptimalParams field overrides its defaults (docs/config.md)
+# accel_weight = 0.1       # weight on the platform acceleration [(m/s^2)^-2]
+# [washout.mpc]            # any MPCParams field overrides its defaults (docs/config.md)
+# horizon_s = 1.5          # prediction horizon [s]
+# step_s = 0.1             # prediction interval [s]
+# time_budget_s = 0.008    # a solve longer than this falls back to the classical set [s]
+# preview = false          # ask the source for its predicted motion (ship, replay sources)
 
 # [rig]                    # rig geometry (docs/config.md); the default rig if absent
 # base_radius = 0.9

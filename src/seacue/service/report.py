@@ -25,7 +25,15 @@ from seacue.service.sources import MotionSource
 from seacue.service.stopping import StopControl
 from seacue.service.telemetry import NO_FEEDBACK, TelemetryWriter
 
-__all__ = ["RunView", "all_input_rejected", "input_rejected", "record", "status_line", "summary"]
+__all__ = [
+    "RunView",
+    "all_input_rejected",
+    "input_rejected",
+    "record",
+    "status_line",
+    "summary",
+    "washout_summary",
+]
 
 
 class RunView(Protocol):
@@ -46,6 +54,8 @@ class RunView(Protocol):
     sent: int
     phases: list[str]
     scheduling: dict[str, Any]
+    washout: Any
+    preview_asked: bool
 
     @property
     def source(self) -> MotionSource: ...
@@ -77,6 +87,39 @@ def all_input_rejected(source: MotionSource) -> bool:
         accepted = source.stats().get("accepted", 1)
     rejected = getattr(source, "rejected", None) or source.stats().get("rejected") or {}
     return bool(accepted == 0 and sum(rejected.values()) > 0)
+
+
+def washout_summary(run: RunView) -> dict[str, Any]:
+    """The washout's part of the summary: ``algorithm``, ``name`` (with the classical preset),
+    ``class`` (what ran: ``CompiledWashout`` where the classical step was compiled),
+    ``preview`` (asked for, and the ticks given one, without one, and failed ``predict``
+    calls) and, for a washout that keeps counters (the model-predictive one), ``solver``:
+    ``solves``, ``fallbacks`` (samples output by the fallback), ``failures``, ``overruns``
+    (solves over the time budget), ``violation_max`` [m or rad] and the solve time
+    ``solve_ms_p50``, ``solve_ms_p99``, ``solve_ms_max`` [ms] over the whole run."""
+    choice = run.cfg.washout_choice
+    st = run.stats
+    return {
+        "algorithm": choice.algorithm,
+        "name": choice.name,
+        "class": type(run.washout).__name__,
+        "preview": {
+            "asked": run.preview_asked,
+            "given": st.previews,
+            "missing": st.previews_missing,
+            "errors": st.preview_errors,
+        },
+        "solver": st.washout.total(getattr(run.washout, "stats", None)),
+    }
+
+
+def _fallbacks(run: RunView) -> int:
+    """Samples the washout's fallback output over the run (0 for a washout without one)."""
+    live = getattr(run.washout, "stats", None)
+    n = run.stats.washout.counts["fallbacks"]
+    if isinstance(live, dict):
+        n += int(live.get("fallbacks", 0))
+    return n
 
 
 def status_line(run: RunView, now: float) -> str:
@@ -113,6 +156,9 @@ def status_line(run: RunView, now: float) -> str:
             extra += f" | {label} {format_counts(counts)}"
     if session.rig_faults:
         extra += f" | rig faults {format_counts(session.rig_faults)}"
+    fallbacks = _fallbacks(run)
+    if fallbacks:
+        extra += f" | washout fallbacks {fallbacks}"
     return (
         f"t {now:7.1f} s | {cfg.rate_hz:g} Hz, jitter p99 {jit:.2f} ms, "
         f"misses {sched.deadline_misses} | {text} | cue {run.cue_shaper.gain:.2f} "
@@ -168,6 +214,7 @@ def summary(run: RunView) -> dict[str, Any]:
         "rate_limited_ticks": stats.rate_limited_ticks,
         "source_stale_events": stats.stale_events,
         "washout_resets": stats.washout_resets,
+        "washout": washout_summary(run),
         "source": run.source.stats(),
         "timing": t.as_dict(),
         "scheduling": run.scheduling,

@@ -8,7 +8,12 @@ Each tick, on a fixed-rate monotonic schedule
 2. move the **cue gain** ``g`` (0 = neutral, 1 = full cue) toward its target along a raised
    cosine (soft start, pause, stale source, park fade: :mod:`seacue.service.cue`);
 3. run the washout on the sample (held while fading) and scale its pose by ``g``; when a fade
-   reaches neutral the washout is reset, so a resumed cue starts from rest;
+   reaches neutral the washout is reset, so a resumed cue starts from rest. The washout is the
+   one ``[washout] algorithm`` selects (:func:`~seacue.cueing.presets.make_washout`: classical,
+   optimal or model-predictive); a model-predictive one with ``[washout.mpc] preview = true``
+   is given, each tick it steps, the source's prediction over its horizon
+   (``source.predict(horizon_s, dt)`` at the tick period; None where the source cannot
+   predict, and the washout holds its reference), counted in the run's summary;
 4. apply the limits: the codec's pose envelope (Moog DOF mode), the workspace limiter (an
    unreachable pose is scaled back toward neutral; the band is the stroke less the margin,
    narrowed to the codec's value range), inverse kinematics, the actuator rate limiter
@@ -28,7 +33,7 @@ Each tick, on a fixed-rate monotonic schedule
 An exception anywhere in a tick fades to neutral from the last safe setpoint and parks
 (:meth:`ServiceRunner.run`); docs/safety.md is the whole safety model.
 
-Steps 3 and 4 run compiled where a C compiler is available: the washout step
+Steps 3 and 4 run compiled where a C compiler is available: the classical washout's step
 (:mod:`seacue.cueing.compiled`) and, inside the limit chain
 (:class:`~seacue.platform.chain.LimitChain`), inverse kinematics with the rate limiter
 (:mod:`seacue.platform.compiled`), generated from the formulas the Python blocks run (tests
@@ -53,8 +58,7 @@ from typing import Any, Self
 
 import seacue.service.report as report
 from seacue.arrays import FloatArray
-from seacue.cueing.classical import ClassicalWashout
-from seacue.cueing.compiled import CompiledWashout, compiled_washout
+from seacue.cueing.presets import make_washout
 from seacue.errors import ConfigError
 from seacue.link.codec import Setpoint
 from seacue.link.registry import open_feedback_framer
@@ -65,7 +69,8 @@ from seacue.platform.gate import FollowingMonitor
 from seacue.platform.geometry import StewartGeometry
 from seacue.service.codecs import make_codec
 from seacue.service.config import ServiceConfig
-from seacue.service.cue import CueShaper
+from seacue.motion import VehicleMotion
+from seacue.service.cue import CueShaper, Washout
 from seacue.service.inputs import RigFeedback, SourceInput
 from seacue.service.iothread import ThreadedSender
 from seacue.service.runstats import RunStats, format_counts
@@ -127,8 +132,8 @@ class ServiceRunner:
         self.dt = cfg.dt
         g = cfg.geometry
         self.geometry: StewartGeometry = g
-        washout = ClassicalWashout(cfg.washout, self.dt)
-        self.washout: ClassicalWashout | CompiledWashout = compiled_washout(washout) or washout
+        #: the washout ``[washout]`` selects (the classical one compiled where possible)
+        self.washout: Washout = make_washout(cfg.washout_choice, self.dt, g, compiled=True)
         self.codec = make_codec(cfg)
         # The band every length is kept in: the stroke less the margin, narrowed to what the
         # codec can carry (a template value range); a Moog DOF envelope is a pose box.
@@ -203,6 +208,21 @@ class ServiceRunner:
             framer = open_feedback_framer(cfg.link.protocol, getattr(self.codec, "key", None))
         self.feedback = RigFeedback(self.stats, framer)
         self.cue_shaper = CueShaper(cfg, self.stats, cue)
+        self._predict: Callable[..., VehicleMotion | None] | None = None
+        #: whether the washout asks for a preview (``uses_preview`` and ``params.preview``)
+        self.preview_asked = bool(
+            getattr(self.washout, "uses_preview", False)
+            and getattr(getattr(self.washout, "params", None), "preview", False)
+        )
+        if self.preview_asked:
+            self._predict = getattr(self.source, "predict", None)
+            if self._predict is None:
+                log.warning(
+                    "washout.mpc.preview: the %s source cannot predict: the washout holds its "
+                    "reference over the horizon",
+                    self.source.name,
+                )
+        self._preview_horizon_s = float(getattr(self.washout, "horizon_s", 0.0))
         self.stop = StopControl(cfg, self.stats)
         self.status_cb = status
         self.keys = keys
@@ -309,10 +329,35 @@ class ServiceRunner:
         self.feedback.read(self.transport.receive(), self.codec, now, self.sent > 0)
         self.source_input.read(now, mono)
 
+    def _preview(self) -> VehicleMotion | None:
+        """The source's prediction over the washout's horizon at the tick period (None when
+        it has none; a failing ``predict`` is logged and counted, and the tick goes on
+        without a preview)."""
+        stats = self.stats
+        motion = None
+        if self._predict is not None:
+            try:
+                motion = self._predict(self._preview_horizon_s, self.dt)
+            except Exception as exc:  # a preview is optional: never a reason to stop
+                stats.preview_errors += 1
+                if stats.preview_errors in (1, 10, 100, 1000):
+                    log.warning(
+                        "source %s: predict failed (%s; %d so far): stepping without a preview",
+                        self.source.name,
+                        exc,
+                        stats.preview_errors,
+                    )
+        if motion is None:
+            stats.previews_missing += 1
+        else:
+            stats.previews += 1
+        return motion
+
     def _cue(self, now: float, mono: float) -> FloatArray:
         """The cue pose (washout times the cue gain) before limits."""
         inp = self.source_input
         stop = self.stop
+        wants = self.preview_asked and getattr(self.washout, "uses_preview", False)
         return self.cue_shaper.step(
             self.washout,
             now,
@@ -322,6 +367,7 @@ class ServiceRunner:
             self.session.phase is Phase.RUNNING,
             stop.reason is not None,
             stop.failure is not None,
+            self._preview if wants else None,
         )
 
     def _limit(self, pose: FloatArray) -> Setpoint:
