@@ -70,9 +70,7 @@ AnyWashout = ClassicalWashout | OptimalWashout | MPCWashout
 
 def _check_algorithm(algorithm: Any, where: str) -> str:
     if not isinstance(algorithm, str) or algorithm not in ALGORITHMS:
-        raise ConfigError(
-            f"{where}.algorithm: {algorithm!r} is not one of {', '.join(ALGORITHMS)}"
-        )
+        raise ConfigError(f"{where}.algorithm: {algorithm!r} is not one of {', '.join(ALGORITHMS)}")
     return algorithm
 
 

@@ -48,15 +48,19 @@ class ConfigCheck:
         return [f for f in self.findings if f.level != "error"]
 
     def as_dict(self) -> dict[str, Any]:
-        """The JSON report: ``file``, ``valid``, the config's rate, source, washout attitude
-        channel, protocol, rig URL, stroke [m] and telemetry file, ``rig_config``, and the
-        ``errors`` and ``warnings`` (each ``{"level", "keys", "message"}``)."""
+        """The JSON report: ``file``, ``valid``, the config's rate, source, washout algorithm
+        (``washout_algorithm``; ``washout``: its name, with the classical preset), washout
+        attitude channel (of the classical set), protocol, rig URL, stroke [m] and telemetry
+        file, ``rig_config``, and the ``errors`` and ``warnings`` (each ``{"level", "keys",
+        "message"}``)."""
         cfg = self.config
         return {
             "file": self.file,
             "valid": not self.errors,
             "rate_hz": cfg.rate_hz,
             "source": cfg.source.kind,
+            "washout_algorithm": cfg.washout_algorithm,
+            "washout": cfg.washout_choice.name,
             "washout_attitude_channel": cfg.washout.attitude_channel,
             "protocol": cfg.link.protocol,
             "rig_url": cfg.link.url,

@@ -26,10 +26,15 @@ from typing import Any
 
 import numpy as np
 
+from seacue.arrays import FloatArray
+from seacue.cueing.mpc import MPCParams
+from seacue.cueing.optimal import OptimalParams
 from seacue.cueing.params import ClassicalParams
+from seacue.cueing.presets import WashoutChoice
 from seacue.errors import SeacueError
 from seacue.service.config import ServiceConfig
 from seacue.service.openchecks import Finding, open_checks
+from seacue.service.plausible import PlausibleSettings
 from seacue.service.rigfile import RigConfig
 
 __all__ = [
@@ -39,6 +44,7 @@ __all__ = [
     "check_config",
     "cross_checks",
     "open_checks",
+    "optimal_l1_gains",
     "rig_checks",
     "washout_bounds",
 ]
@@ -82,21 +88,7 @@ def _rate_channel_gain(wn: float, zeta: float) -> float:
     return float(np.trapezoid(np.abs(h), t))
 
 
-def washout_bounds(params: ClassicalParams) -> tuple[list[float], list[str]]:
-    """The largest magnitude of each pose DOF the classical washout can command, whatever its
-    input, and what sets it.
-
-    Surge, sway and heave: ``position_limit`` (the workspace limiter's bound). Roll and pitch: the
-    tilt (``tilt_limit_deg``) plus the attitude channel's soft limit (``attitude_limit_deg``)
-    or, without the attitude channel, the rotational channel. Yaw: the rotational channel,
-    ``rate_limit`` times the L1 norm of its high-pass (ignoring the Euler-rate transformation,
-    so a bound to about ``1 / cos(pitch)``).
-
-    Returns
-    -------
-    (list of float, list of str)
-        Bounds in pose order [m, m, m, rad, rad, rad] and the keys behind each.
-    """
+def _classical_bounds(params: ClassicalParams) -> tuple[list[float], list[str]]:
     w = "washout.classical"
     bounds = [float(v) for v in params.position_limit]
     why = [f"{w}.position_limit"] * 3
@@ -117,6 +109,112 @@ def washout_bounds(params: ClassicalParams) -> tuple[list[float], list[str]]:
     return bounds, why
 
 
+#: The impulse response of the optimal washout's filter is summed until its terms are this
+#: small against the sum [-] (or :data:`L1_MAX_S` of it).
+L1_TOL = 1e-9
+L1_MAX_S = 3600.0
+
+
+def optimal_l1_gains(params: OptimalParams, dt: float) -> FloatArray:
+    """The induced infinity-norm gains of the optimal washout's discrete filter, (6, 6): entry
+    ``(i, j)`` is the sum of the magnitudes of its impulse response from input ``j`` (the
+    deviation of ``f_x, f_y, f_z`` [m/s^2] from rest, ``omega`` [rad/s]) to pose ``i`` [m,
+    rad], so that ``|pose_i| <= sum_j L1_ij max|u_j|`` for any input (the bound is reached by
+    an input of the signs of the impulse response reversed in time)."""
+    from seacue.cueing.optimal import OptimalWashout
+
+    wo = OptimalWashout(params, dt)
+    a, b, c, d = wo.a_d, wo.b_d, wo.c_d, wo.d_d
+    total = np.abs(d).copy()
+    x = b.copy()  # A^(m-1) B
+    for _ in range(int(L1_MAX_S / dt)):
+        h = np.abs(c @ x)
+        total += h
+        if float(h.max()) <= L1_TOL * max(float(total.max()), 1e-300):
+            break
+        x = a @ x
+    return np.asarray(total)
+
+
+def _optimal_bounds(
+    params: OptimalParams, dt: float, inputs: PlausibleSettings | None
+) -> tuple[list[float], list[str]]:
+    w = "washout.optimal"
+    if inputs is None:
+        return [math.inf] * 6, [f"{w} (a linear filter: no bound without an input bound)"] * 6
+    umax = np.array(
+        [inputs.f_max_mps2, inputs.f_max_mps2, inputs.f_max_mps2 + G, *[inputs.omega_max_rad_s] * 3]
+    )
+    gains = optimal_l1_gains(params, dt)
+    bounds = [float(v) for v in gains @ umax]
+    why = [f"{w} (its filter's L1 gain times source.plausible f_max_mps2, omega_max_rad_s)"] * 6
+    return bounds, why
+
+
+def _mpc_bounds(params: MPCParams, fallback: ClassicalParams) -> tuple[list[float], list[str]]:
+    w = "washout.mpc"
+    own = [*params.position_limit, *np.radians(params.angle_limit_deg).tolist()]
+    keys = [f"{w}.position_limit"] * 3 + [f"{w}.angle_limit_deg"] * 3
+    fb, fb_why = _classical_bounds(fallback)
+    bounds, why = [], []
+    for i in range(6):
+        if fb[i] > own[i]:
+            bounds.append(fb[i])
+            why.append(f"{fb_why[i]} (the fallback; {keys[i]} otherwise)")
+        else:
+            bounds.append(float(own[i]))
+            why.append(keys[i])
+    return bounds, why
+
+
+def washout_bounds(
+    params: ClassicalParams | OptimalParams | MPCParams | WashoutChoice,
+    dt: float = 0.01,
+    inputs: PlausibleSettings | None = None,
+    fallback: ClassicalParams | None = None,
+) -> tuple[list[float], list[str]]:
+    """The largest magnitude of each pose DOF the washout can command, whatever its input,
+    and what sets it.
+
+    Classical: surge, sway and heave ``position_limit`` (the workspace limiter's bound); roll
+    and pitch the tilt (``tilt_limit_deg``) plus the attitude channel's soft limit
+    (``attitude_limit_deg``) or, without the attitude channel, the rotational channel; yaw the
+    rotational channel, ``rate_limit`` times the L1 norm of its high-pass (ignoring the
+    Euler-rate transformation, so a bound to about ``1 / cos(pitch)``).
+
+    Optimal: a linear filter has no bound of its own; with ``inputs`` (the ranges every input
+    sample must lie in, ``[source.plausible]``) the bound is the filter's induced
+    infinity-norm gain (:func:`optimal_l1_gains`, at the sample time ``dt`` [s]) times the
+    largest input deviation from rest (``f_max_mps2`` on ``f_x, f_y``, ``f_max_mps2 + g`` on
+    ``f_z``, ``omega_max_rad_s``), reached by a worst-case input; without, infinite.
+
+    Model-predictive: its constraints ``position_limit`` and ``angle_limit_deg`` (softened by a
+    slack with an exact penalty: the run reports the largest used, ``violation_max``), or the
+    classical fallback's bound where that is larger (a failed or late solve blends into the
+    classical washout's output; ``fallback``, default the ship preset, or the choice's
+    classical set).
+
+    Returns
+    -------
+    (list of float, list of str)
+        Bounds in pose order [m, m, m, rad, rad, rad] and the keys behind each.
+    """
+    if isinstance(params, WashoutChoice):
+        choice = params
+        if choice.algorithm == "optimal":
+            return _optimal_bounds(choice.optimal, dt, inputs)
+        if choice.algorithm == "mpc":
+            return _mpc_bounds(choice.mpc, choice.classical)
+        return _classical_bounds(choice.classical)
+    if isinstance(params, OptimalParams):
+        return _optimal_bounds(params, dt, inputs)
+    if isinstance(params, MPCParams):
+        from seacue.cueing.presets import CLASSICAL_PRESETS
+
+        return _mpc_bounds(params, CLASSICAL_PRESETS["ship"] if fallback is None else fallback)
+    return _classical_bounds(params)
+
+
 def _reach(cfg: ServiceConfig) -> list[tuple[str, float, str]]:
     """Per DOF and sign, the largest single-DOF pose both the washout and the workspace
     allow (the washout alone with ``limits.pose_limiter = false``): ``(name, signed value,
@@ -124,7 +222,7 @@ def _reach(cfg: ServiceConfig) -> list[tuple[str, float, str]]:
     from seacue.platform.workspace import Workspace
 
     exc = Workspace(cfg.geometry, margin=cfg.limits.stroke_margin_m).excursions(tol=1e-5)
-    bounds, why = washout_bounds(cfg.washout)
+    bounds, why = washout_bounds(cfg.washout_choice, cfg.dt, cfg.source.plausible)
     out = []
     for i, name in enumerate(_POSE_NAMES):
         for k, sign in ((0, -1.0), (1, 1.0)):
@@ -137,10 +235,15 @@ def _reach(cfg: ServiceConfig) -> list[tuple[str, float, str]]:
 
 
 def _merge(
-    found: list[tuple[str, float, str, str, str]], level: str, codec: str, tail: str
+    found: list[tuple[str, float, str, str, str]],
+    level: str,
+    codec: str,
+    tail: str,
+    washout_key: str = "washout.classical",
 ) -> list[Finding]:
     """One finding per DOF from rows ``(name, value, what limits it, key, the codec's end)``
-    of both signs; ``codec`` names what refuses (the envelope, the value range)."""
+    of both signs; ``codec`` names what refuses (the envelope, the value range);
+    ``washout_key`` the washout's table."""
     out = []
     for name in _POSE_NAMES:
         rows = [r for r in found if r[0] == name]
@@ -156,7 +259,7 @@ def _merge(
         out.append(
             Finding(
                 level,
-                (*keys, "rig", "washout.classical"),
+                (*keys, "rig", washout_key),
                 f"a {name} of {poses} is reachable (limited by {' and '.join(whats)}) but "
                 f"outside {codec} ({ends}): {tail}",
             )
@@ -188,6 +291,7 @@ def _moog_envelope(cfg: ServiceConfig, reach: list[tuple[str, float, str]]) -> l
         "the Moog envelope",
         "the limits clip such poses to the envelope (the cue is cut there; nothing is refused "
         "or held); widen the envelope if the MBC allows it, or narrow the washout limits",
+        f"washout.{cfg.washout_algorithm}",
     )
 
 
@@ -226,6 +330,7 @@ def _template_range(cfg: ServiceConfig, reach: list[tuple[str, float, str]]) -> 
         f"template.value_range [{vlo:g}, {vhi:g}] m",
         "the limits keep every length inside the range, so such poses are scaled back toward "
         "neutral (the cue is cut there; nothing is refused or held)",
+        f"washout.{cfg.washout_algorithm}",
     )
     if not out:
         out.append(
@@ -283,6 +388,21 @@ def _park_ramp(cfg: ServiceConfig) -> list[Finding]:
     return []
 
 
+def _preview(cfg: ServiceConfig) -> list[Finding]:
+    """A wave preview asked of a source that cannot predict (the UDP source)."""
+    if cfg.washout_algorithm != "mpc" or not cfg.washout_mpc.preview:
+        return []
+    if cfg.source.kind in ("ship", "replay"):
+        return []
+    return [
+        _warn(
+            ("washout.mpc.preview", "source.kind"),
+            f"washout.mpc.preview is on but the {cfg.source.kind} source cannot predict its "
+            "motion: the model-predictive washout holds its reference over the horizon",
+        )
+    ]
+
+
 def cross_checks(cfg: ServiceConfig) -> list[Finding]:
     """How the tables fit together (see the module docstring).
 
@@ -301,6 +421,7 @@ def cross_checks(cfg: ServiceConfig) -> list[Finding]:
     if proto == "template":
         out += _template_range(cfg, _reach(cfg))
     out += _park_ramp(cfg)
+    out += _preview(cfg)
     if proto == "moog" and abs(cfg.rate_hz - 60.0) > 1e-9:
         out.append(
             _warn(

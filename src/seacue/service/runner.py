@@ -64,12 +64,12 @@ from seacue.link.codec import Setpoint
 from seacue.link.registry import open_feedback_framer
 from seacue.link.session import Phase, RigSession
 from seacue.link.transport import RigTransport, open_transport
+from seacue.motion import VehicleMotion
 from seacue.platform.chain import LimitChain
 from seacue.platform.gate import FollowingMonitor
 from seacue.platform.geometry import StewartGeometry
 from seacue.service.codecs import make_codec
 from seacue.service.config import ServiceConfig
-from seacue.motion import VehicleMotion
 from seacue.service.cue import CueShaper, Washout
 from seacue.service.inputs import RigFeedback, SourceInput
 from seacue.service.iothread import ThreadedSender

@@ -71,7 +71,8 @@ class WashoutRunStats:
             solve = current.get("solve_s") or ()
             if len(solve):
                 smax = max(smax, float(np.max(solve)))
-        out: dict[str, Any] = {k: counts[k] for k in ("solves", "fallbacks", "failures", "overruns")}
+        keys = ("solves", "fallbacks", "failures", "overruns")
+        out: dict[str, Any] = {k: counts[k] for k in keys}
         out["violation_max"] = vmax
         n = float(hist.sum())
         for name, q in (("solve_ms_p50", 0.5), ("solve_ms_p99", 0.99)):

@@ -85,7 +85,7 @@ from seacue.arrays import FloatArray
 from seacue.config import load_toml_text
 from seacue.cueing.classical import ClassicalWashout, gravity_specific_force
 from seacue.cueing.params import ClassicalParams
-from seacue.cueing.presets import CLASSICAL_PRESETS
+from seacue.cueing.presets import CLASSICAL_PRESETS, WashoutChoice, make_washout
 from seacue.errors import ConfigError
 from seacue.frames import G
 from seacue.motion import PlatformPose
@@ -243,6 +243,15 @@ class OmctSetup:
         return 1.0 / self.rate_hz
 
 
+def _choice_factory(choice: WashoutChoice, geometry: StewartGeometry) -> WashoutFactory:
+    """``dt -> washout`` of a non-classical choice (the model-predictive one on ``geometry``)."""
+
+    def build(dt: float) -> Any:
+        return make_washout(choice, dt, geometry)
+
+    return build
+
+
 def omct_setup(
     cfg: ServiceConfig,
     preset: str = "ship",
@@ -253,12 +262,20 @@ def omct_setup(
 ) -> OmctSetup:
     """The test's chain from a service config: its washout, rig, limits and ``[mock_rig]``.
 
-    ``rate_hz`` defaults to ``cfg.rate_hz``, ``delay_ms`` to one tick [ms].
+    The washout is the one ``[washout] algorithm`` selects: the classical set
+    (``cfg.washout``) stepped as the service steps it, or, for ``"optimal"`` and ``"mpc"``,
+    a factory of that washout (``OmctSetup.washout``; the model-predictive one on the
+    config's rig, with the classical set as its fallback). ``rate_hz`` defaults to
+    ``cfg.rate_hz``, ``delay_ms`` to one tick [ms].
     """
     rate = cfg.rate_hz if rate_hz is None else float(rate_hz)
     if not (math.isfinite(rate) and rate > 0.0):
         raise ConfigError(f"rate: expected 1-2000 Hz, got {rate}")
     delay = 1.0 / rate if delay_ms is None else float(delay_ms) * 1e-3
+    choice = cfg.washout_choice
+    factory = None
+    if choice.algorithm != "classical":
+        factory = _choice_factory(choice, cfg.geometry)
     return OmctSetup(
         params=cfg.washout,
         preset=preset,
@@ -271,6 +288,7 @@ def omct_setup(
         delay_s=delay,
         head=(float(head[0]), float(head[1]), float(head[2])),
         compiled=compiled,
+        washout=factory,
     )
 
 
@@ -278,8 +296,12 @@ def load_omct_setup(
     path: str | Path | None = None, preset: str | None = None, **kw: Any
 ) -> OmctSetup:
     """:func:`omct_setup` for the service config file ``path`` (read as ``seacue run`` reads
-    it; None: the defaults). ``preset`` replaces the config's washout by a named preset.
-    ``kw`` go to :func:`omct_setup`."""
+    it; None: the defaults). ``preset`` replaces the config's washout by a named classical
+    preset (the algorithm becomes ``"classical"``). ``kw`` go to :func:`omct_setup`.
+
+    The setup's name (``OmctSetup.preset``) is the classical preset (with ``+overrides`` when
+    the config overrides parameters), or for another algorithm the choice's name
+    (``"optimal"``, ``"mpc (fallback ship)"``, with ``+overrides`` likewise)."""
     if path is None:
         cfg = ServiceConfig()
         name = "ship"
@@ -287,15 +309,21 @@ def load_omct_setup(
         doc, text = load_toml_text(path)
         cfg = parse_config(doc, str(Path(path)), text)
         table = doc.get("washout", {})
-        name = str(table.get("preset", "ship"))
-        if table.get("classical"):
+        algorithm = cfg.washout_algorithm
+        if algorithm == "classical":
+            name = str(table.get("preset", "ship"))
+        else:
+            name = cfg.washout_choice.name
+        if table.get(algorithm) or (algorithm == "mpc" and table.get("classical")):
             name += "+overrides"
     if preset is not None:
         if preset not in CLASSICAL_PRESETS:
             raise ConfigError(
                 f"--preset: unknown preset {preset!r}; valid: {', '.join(CLASSICAL_PRESETS)}"
             )
-        cfg = dataclasses.replace(cfg, washout=CLASSICAL_PRESETS[preset])
+        cfg = dataclasses.replace(
+            cfg, washout=CLASSICAL_PRESETS[preset], washout_algorithm="classical"
+        )
         name = preset
     return omct_setup(cfg, preset=name, **kw)
 
