@@ -13,6 +13,8 @@ REPORT_KEYS = [
     "valid",
     "rate_hz",
     "source",
+    "washout_algorithm",
+    "washout",
     "washout_attitude_channel",
     "protocol",
     "rig_url",

@@ -74,7 +74,7 @@ def add_parser(sub: SubParsers) -> None:
 
 
 def _cmd_washout_plot(args: argparse.Namespace) -> int:
-    from seacue.cueing.presets import make_washout, washout_choice_from_table
+    from seacue.cueing.choice import make_washout, washout_choice_from_table
     from seacue.cueing.washoutfile import washout_table
     from seacue.tools.cueplots import plot_washout
 

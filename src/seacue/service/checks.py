@@ -27,10 +27,10 @@ from typing import Any
 import numpy as np
 
 from seacue.arrays import FloatArray
+from seacue.cueing.choice import WashoutChoice
 from seacue.cueing.mpc import MPCParams
 from seacue.cueing.optimal import OptimalParams
 from seacue.cueing.params import ClassicalParams
-from seacue.cueing.presets import WashoutChoice
 from seacue.errors import SeacueError
 from seacue.service.config import ServiceConfig
 from seacue.service.openchecks import Finding, open_checks

@@ -28,15 +28,11 @@ from seacue.config import (
     spec,
 )
 from seacue.config import from_table as _from_table
+from seacue.cueing.choice import WashoutChoice, washout_choice_from_table
 from seacue.cueing.mpc import MPCParams
 from seacue.cueing.optimal import OptimalParams
 from seacue.cueing.params import ClassicalParams
-from seacue.cueing.presets import (
-    ALGORITHMS,
-    CLASSICAL_PRESETS,
-    WashoutChoice,
-    washout_choice_from_table,
-)
+from seacue.cueing.presets import ALGORITHMS, CLASSICAL_PRESETS
 from seacue.errors import ConfigError, SeacueError
 from seacue.link.moog import MoogConfig
 from seacue.link.registry import PROTOCOLS
@@ -242,7 +238,7 @@ class ServiceConfig:
     ``[washout.classical]``; what most readers of the config want, and the model-predictive
     washout's fallback), ``washout_algorithm`` (``washout.algorithm``), ``washout_optimal``
     (``[washout.optimal]``) and ``washout_mpc`` (``[washout.mpc]``). :attr:`washout_choice`
-    gathers them into one :class:`~seacue.cueing.presets.WashoutChoice` whose ``classical``
+    gathers them into one :class:`~seacue.cueing.choice.WashoutChoice` whose ``classical``
     is the ``washout`` object itself, so that ``dataclasses.replace(cfg, washout=...)`` changes
     the classical set for every algorithm and nothing can disagree;
     :meth:`with_washout` sets all four from a choice.
@@ -307,7 +303,7 @@ class ServiceConfig:
 
     @property
     def washout_choice(self) -> WashoutChoice:
-        """The ``[washout]`` table as one :class:`~seacue.cueing.presets.WashoutChoice` (its
+        """The ``[washout]`` table as one :class:`~seacue.cueing.choice.WashoutChoice` (its
         ``classical`` is :attr:`washout`)."""
         return WashoutChoice(
             self.washout_algorithm,

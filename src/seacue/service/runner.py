@@ -9,7 +9,7 @@ Each tick, on a fixed-rate monotonic schedule
    cosine (soft start, pause, stale source, park fade: :mod:`seacue.service.cue`);
 3. run the washout on the sample (held while fading) and scale its pose by ``g``; when a fade
    reaches neutral the washout is reset, so a resumed cue starts from rest. The washout is the
-   one ``[washout] algorithm`` selects (:func:`~seacue.cueing.presets.make_washout`: classical,
+   one ``[washout] algorithm`` selects (:func:`~seacue.cueing.choice.make_washout`: classical,
    optimal or model-predictive); a model-predictive one with ``[washout.mpc] preview = true``
    is given, each tick it steps, the source's prediction over its horizon
    (``source.predict(horizon_s, dt)`` at the tick period; None where the source cannot
@@ -58,7 +58,7 @@ from typing import Any, Self
 
 import seacue.service.report as report
 from seacue.arrays import FloatArray
-from seacue.cueing.presets import make_washout
+from seacue.cueing.choice import make_washout
 from seacue.errors import ConfigError
 from seacue.link.codec import Setpoint
 from seacue.link.registry import open_feedback_framer

@@ -83,9 +83,10 @@ import numpy as np
 
 from seacue.arrays import FloatArray
 from seacue.config import load_toml_text
+from seacue.cueing.choice import WashoutChoice, make_washout
 from seacue.cueing.classical import ClassicalWashout, gravity_specific_force
 from seacue.cueing.params import ClassicalParams
-from seacue.cueing.presets import CLASSICAL_PRESETS, WashoutChoice, make_washout
+from seacue.cueing.presets import CLASSICAL_PRESETS
 from seacue.errors import ConfigError
 from seacue.frames import G
 from seacue.motion import PlatformPose
