@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import sys
 
 from seacue.cli.common import SubParsers, add_group, print_json
 from seacue.errors import SeacueError
@@ -88,8 +90,10 @@ def _cmd_washout_plot(args: argparse.Namespace) -> int:
     choice = washout_choice_from_table(table, where)
     if choice.algorithm != "classical":
         name = f"{choice.name}, {name}" if args.params else choice.name
-    washout = make_washout(choice, 1.0 / args.rate)
-    res = plot_washout(washout, args.out, name, args.duration)
+    # A solver library's banner goes to stderr, not into the report on stdout.
+    with contextlib.redirect_stdout(sys.stderr):
+        washout = make_washout(choice, 1.0 / args.rate)
+        res = plot_washout(washout, args.out, name, args.duration)
     res = {"algorithm": choice.algorithm, "name": name, **res}
     if args.json:
         print_json(res)
