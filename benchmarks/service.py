@@ -22,12 +22,22 @@
    after late ticks, and the share of the legitimate samples that got through (the
    samples the service's input receiver accepted whose time stamp is the sender's).
 
+4. ``runs_mpc`` (``--mpc`` adds it, ``--mpc-only`` runs only it): the service at 100 Hz with
+   the model-predictive washout (``[washout] algorithm = "mpc"``), the ship source, without
+   and with the wave preview (``[washout.mpc] preview``), for ``--seconds`` against a mock
+   rig: as ``runs``, with the MPC's solver counters and solve time p50 / p99 / max (the
+   summary's ``washout``). The service's ``[rig] max_velocity`` is ``--mpc-max-velocity``
+   (0.2 m/s): the mock rig's servo (20 ms behind commands 10 ms apart) reports its speed
+   limit for actuators commanded faster than about 0.21 m/s, and the MPC's defaults go there
+   in the seaway scenario (``--mpc-max-velocity 0.4``, the rig's own, shows it).
+
 Goals (issue 6): compute p99 under 200 us with the classical washout; at 500 Hz, period
 jitter p99 under 0.5 ms and deadline misses under 0.1 %. The machine may be shared: the load
 average is reported with the figures.
 
 Run: python benchmarks/service.py [--seconds S] [--ticks N] [--rates 100,250,500] [--realtime]
-[--flood | --flood-only] [--flood-seconds S] [--flood-rate-hz HZ] [--flood-datagrams-hz N]
+[--mpc | --mpc-only] [--mpc-max-velocity M_S] [--flood | --flood-only] [--flood-seconds S]
+[--flood-rate-hz HZ] [--flood-datagrams-hz N]
 
 With ``--realtime`` each rate runs a second time the way a rig installation would set it up:
 the service pinned to CPU 0 under ``SCHED_FIFO`` (``service.realtime_priority``,
@@ -51,7 +61,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from seacue.cueing import ClassicalWashout
+from seacue.cueing import ClassicalWashout, MPCParams
 from seacue.cueing.compiled import compiled_washout
 from seacue.link.native import Fault, Feedback, RigState, encode_feedback
 from seacue.link.session import Phase
@@ -150,7 +160,15 @@ def compute(ticks: int) -> dict[str, object]:
     }
 
 
-def run_at(rate_hz: float, seconds: float, realtime: bool) -> dict[str, object]:
+def run_at(
+    rate_hz: float,
+    seconds: float,
+    realtime: bool,
+    washout: str = "classical",
+    max_velocity: float | None = None,
+) -> dict[str, object]:
+    """One run against a mock rig process; ``washout``: ``"classical"`` (the default set),
+    ``"mpc"`` or ``"mpc-preview"``; ``max_velocity``: the service's ``[rig]`` one [m/s]."""
     with MockRigProcess() as rig:
         base = ServiceConfig()
         cfg = replace(
@@ -162,6 +180,14 @@ def run_at(rate_hz: float, seconds: float, realtime: bool) -> dict[str, object]:
             realtime_priority=50 if realtime else 0,
             cpu=0 if realtime else -1,
         )
+        if washout != "classical":
+            cfg = replace(
+                cfg,
+                washout_algorithm="mpc",
+                washout_mpc=MPCParams(preview=washout == "mpc-preview"),
+            )
+        if max_velocity is not None:
+            cfg = replace(cfg, geometry=replace(cfg.geometry, max_velocity=max_velocity))
         if realtime and hasattr(os, "sched_setaffinity") and (os.cpu_count() or 1) > 1:
             os.sched_setaffinity(rig.proc.pid, {1})  # the mock rig on the other core
         with ServiceRunner(cfg) as runner:
@@ -171,7 +197,7 @@ def run_at(rate_hz: float, seconds: float, realtime: bool) -> dict[str, object]:
         period = np.diff(late)  # actual period minus nominal [ms]
         rig.stop()
     t = res["timing"]
-    return {
+    out: dict[str, object] = {
         "rate_hz": rate_hz,
         "ticks": res["ticks"],
         "deadline_misses": res["deadline_misses"],
@@ -183,6 +209,16 @@ def run_at(rate_hz: float, seconds: float, realtime: bool) -> dict[str, object]:
         "held_unsafe": res["held_unsafe"],
         "scheduling": res["scheduling"],
     }
+    if washout != "classical":
+        out["washout"] = washout
+        out["rig_max_velocity"] = cfg.geometry.max_velocity
+        out["stop_reason"] = res["stop_reason"]
+        out["session_error"] = res["session_error"]
+        out["rate_limited_ticks"] = res["rate_limited_ticks"]
+        out["max_stroke_use"] = res["max_stroke_use"]
+        out["solver"] = res["washout"]["solver"]
+        out["preview"] = res["washout"]["preview"]
+    return out
 
 
 class _Legit(threading.Thread):
@@ -380,6 +416,14 @@ def main() -> None:
         help="also run each rate pinned to CPU 0 under SCHED_FIFO 50, the mock rig on "
         "CPU 1 (needs the right to set real-time priority)",
     )
+    ap.add_argument("--mpc", action="store_true", help="also run the MPC cases at 100 Hz")
+    ap.add_argument("--mpc-only", action="store_true", help="run only the MPC cases")
+    ap.add_argument(
+        "--mpc-max-velocity",
+        type=float,
+        default=0.2,
+        help="MPC cases: the service's [rig] max_velocity [m/s] (module notes)",
+    )
     ap.add_argument("--flood", action="store_true", help="also run the input flood case")
     ap.add_argument("--flood-only", action="store_true", help="run only the input flood case")
     ap.add_argument(
@@ -393,6 +437,22 @@ def main() -> None:
         help="flood case: flood datagrams per second",
     )
     args = ap.parse_args()
+    mpc = None
+    if args.mpc or args.mpc_only:
+        mpc = [
+            run_at(100.0, args.seconds, False, case, args.mpc_max_velocity)
+            for case in ("mpc", "mpc-preview")
+        ]
+    if args.mpc_only:
+        out_m = {
+            "cpu_count": os.cpu_count(),
+            "load_average_1min_start": round(os.getloadavg()[0], 2),
+            "runs_mpc": mpc,
+            "goal_miss_share": 0.001,
+            "load_average_1min_end": round(os.getloadavg()[0], 2),
+        }
+        print(json.dumps(out_m, indent=2))
+        return
     if args.flood_only or args.flood:
         flood = flood_run(args.flood_rate_hz, args.flood_seconds, args.flood_datagrams_hz)
     if args.flood_only:
@@ -413,6 +473,7 @@ def main() -> None:
         if args.realtime
         else None,
         "flood": flood if args.flood else None,
+        "runs_mpc": mpc,
         "goals": {
             "compute_p99_us": 200.0,
             "jitter_p99_ms_at_500hz": 0.5,

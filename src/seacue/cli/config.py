@@ -78,6 +78,6 @@ def _cmd_config_check(args: argparse.Namespace) -> int:
         cfg = check.config
         print(
             f"{args.file}: {state} ({cfg.source.kind} source at {cfg.rate_hz:g} Hz, "
-            f"{cfg.link.protocol} rig at {cfg.link.url})"
+            f"{cfg.washout_choice.name} washout, {cfg.link.protocol} rig at {cfg.link.url})"
         )
     return 2 if check.errors else 0
