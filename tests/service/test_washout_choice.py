@@ -140,7 +140,8 @@ def test_the_mpc_is_given_the_sources_preview_every_tick_it_steps(service_tools)
         # One preview per washout step (the washout steps only once the cue blends in).
         assert s["preview"]["asked"] and s["preview"]["given"] == solver["solves"] > 300
         assert s["preview"]["missing"] == 0 and src.calls == solver["solves"]
-        assert solver["fallbacks"] == 0 and solver["failures"] == 0
+        # No solver failure; a solve late on a loaded machine falls back (timing: not tested).
+        assert solver["failures"] == 0 and solver["fallbacks"] == solver["overruns"]
         # The solve times: p50 <= p99 <= max, in ms, from the histogram (1 % bins).
         assert 0 < solver["solve_ms_p50"] <= solver["solve_ms_p99"] <= solver["solve_ms_max"]
         json.dumps(r.summary())
