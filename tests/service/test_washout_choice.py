@@ -19,7 +19,12 @@ from seacue.cueing.presets import CLASSICAL_PRESETS
 from seacue.errors import ConfigError
 from seacue.frames import G
 from seacue.motion import VehicleMotion
-from seacue.service.checks import cross_checks, optimal_l1_gains, washout_bounds
+from seacue.service.checks import (
+    cross_checks,
+    mpc_actuator_speed,
+    optimal_l1_gains,
+    washout_bounds,
+)
 from seacue.service.config import EXAMPLE_CONFIG, ServiceConfig, load_config, parse_config
 from seacue.service.runner import ServiceRunner
 
@@ -219,6 +224,30 @@ def test_bounds_and_checks_of_each_washout():
     found = [f for f in cross_checks(udp) if "washout.mpc.preview" in f.keys]
     assert len(found) == 1 and found[0].level == "warning"
     assert not [f for f in cross_checks(_cfg("mpc", preview=True)) if "preview" in f.message]
+
+
+def test_the_mpcs_velocity_box_against_the_rigs_actuator_speed():
+    from seacue.platform.kinematics import inverse_kinematics
+
+    cfg = _cfg("mpc")
+    v = mpc_actuator_speed(cfg)
+    # Against finite differences of the inverse kinematics at neutral along the box's worst
+    # corner (the signs of the fastest leg's Jacobian row), to first order.
+    p = cfg.washout_mpc
+    vmax = np.array([*p.velocity_limit, *np.radians(p.angular_velocity_limit_deg)])
+    g = cfg.geometry
+    h = 1e-6
+    legs = []
+    for sign in np.array(np.meshgrid(*[[-1.0, 1.0]] * 6)).reshape(6, -1).T:
+        dl = (inverse_kinematics(g, sign * vmax * h) - inverse_kinematics(g, np.zeros(6))) / h
+        legs.append(np.max(np.abs(dl)))
+    assert v == pytest.approx(max(legs), rel=1e-4)
+    found = [f for f in cross_checks(cfg) if "rig.max_velocity" in f.keys]
+    assert v > g.max_velocity and len(found) == 1 and found[0].level == "warning"
+    slow = dataclasses.replace(
+        cfg, washout_mpc=MPCParams(velocity_limit=0.02, angular_velocity_limit_deg=1.0)
+    )
+    assert not [f for f in cross_checks(slow) if "rig.max_velocity" in f.keys]
 
 
 def test_config_check_reports_the_algorithm(tmp_path, capsys):

@@ -43,6 +43,7 @@ __all__ = [
     "Finding",
     "check_config",
     "cross_checks",
+    "mpc_actuator_speed",
     "open_checks",
     "optimal_l1_gains",
     "rig_checks",
@@ -403,6 +404,42 @@ def _preview(cfg: ServiceConfig) -> list[Finding]:
     ]
 
 
+def mpc_actuator_speed(cfg: ServiceConfig) -> float:
+    """The fastest actuator speed [m/s] the MPC's velocity constraints allow at neutral: the
+    largest row of ``|J| v_max`` with ``J`` the length Jacobian at neutral
+    (:func:`seacue.platform.kinematics.length_jacobian`) and ``v_max`` the MPC's
+    ``velocity_limit`` and ``angular_velocity_limit_deg`` (a box in pose rates; any corner of
+    it can be commanded)."""
+    from seacue.platform.kinematics import length_jacobian
+
+    p = cfg.washout_mpc
+    jac = length_jacobian(cfg.geometry, np.zeros(6))
+    vmax = np.array([*p.velocity_limit, *np.radians(p.angular_velocity_limit_deg)])
+    return float(np.max(np.abs(jac) @ vmax))
+
+
+def _mpc_speed(cfg: ServiceConfig) -> list[Finding]:
+    """The MPC's velocity box against the rig's actuator speed."""
+    if cfg.washout_algorithm != "mpc":
+        return []
+    v = mpc_actuator_speed(cfg)
+    vmax = cfg.geometry.max_velocity
+    if v <= vmax:
+        return []
+    return [
+        _warn(
+            (
+                "washout.mpc.velocity_limit",
+                "washout.mpc.angular_velocity_limit_deg",
+                "rig.max_velocity",
+            ),
+            f"the MPC's velocity limits allow actuator speeds up to {v:.2f} m/s (at neutral), "
+            f"above rig.max_velocity {vmax:g} m/s: where its plan goes faster, the actuator "
+            "rate limiter cuts it (the MPC does not know) and the cue differs from the plan",
+        )
+    ]
+
+
 def cross_checks(cfg: ServiceConfig) -> list[Finding]:
     """How the tables fit together (see the module docstring).
 
@@ -422,6 +459,7 @@ def cross_checks(cfg: ServiceConfig) -> list[Finding]:
         out += _template_range(cfg, _reach(cfg))
     out += _park_ramp(cfg)
     out += _preview(cfg)
+    out += _mpc_speed(cfg)
     if proto == "moog" and abs(cfg.rate_hz - 60.0) > 1e-9:
         out.append(
             _warn(
