@@ -191,6 +191,25 @@ def test_the_solver_counters_survive_the_reset_at_neutral(service_tools):
         assert r.summary()["washout"]["solver"]["solves"] >= before  # but counted
 
 
+def test_the_run_totals_add_the_washouts_counters_and_read_percentiles_within_one_percent():
+    from seacue.service.runstats import WashoutRunStats
+
+    rng = np.random.default_rng(3)
+    a = rng.lognormal(np.log(2e-3), 0.5, 4000)
+    b = rng.lognormal(np.log(1e-3), 0.3, 3000)
+    tot = WashoutRunStats()
+    assert tot.total(None) is None  # a washout without counters
+    tot.absorb({"solves": a.size, "fallbacks": 2, "overruns": 2, "solve_s": list(a)})
+    out = tot.total({"solves": b.size, "failures": 1, "violation_max": 0.5, "solve_s": list(b)})
+    assert out["solves"] == a.size + b.size and out["fallbacks"] == 2 and out["failures"] == 1
+    assert out["violation_max"] == 0.5
+    both = np.concatenate([a, b]) * 1e3
+    # 1 % bins: the percentile read from the histogram is within 1 % of the exact one.
+    assert out["solve_ms_p50"] == pytest.approx(np.percentile(both, 50), rel=0.01)
+    assert out["solve_ms_p99"] == pytest.approx(np.percentile(both, 99), rel=0.01)
+    assert out["solve_ms_max"] == pytest.approx(both.max(), rel=1e-3)
+
+
 def test_bounds_and_checks_of_each_washout():
     cfg = ServiceConfig()
     classical, _ = washout_bounds(cfg.washout)

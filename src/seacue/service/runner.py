@@ -223,6 +223,12 @@ class ServiceRunner:
                     self.source.name,
                 )
         self._preview_horizon_s = float(getattr(self.washout, "horizon_s", 0.0))
+        log.info(
+            "washout: %s (%s%s)",
+            cfg.washout_choice.name,
+            type(self.washout).__name__,
+            ", preview" if self.preview_asked else "",
+        )
         self.stop = StopControl(cfg, self.stats)
         self.status_cb = status
         self.keys = keys
