@@ -140,7 +140,8 @@ def test_constraints_hold_on_benchmark_cuts(name: str) -> None:
     assert wo.stats["fallbacks"] == 0
     use = _lengths_use(poses, wo.geometry)
     # the lengths are linearised about the last plan and constrained at the block ends: a
-    # few thousandths of the stroke over the bound at most (measured 0.864 against 0.85)
+    # few thousandths of the stroke over the bound at most (measured 0.850 against 0.85 on
+    # the rough beam sea)
     assert use <= p.stroke_use_max + 0.03, use
     lim = np.array([*p.position_limit, *np.radians(p.angle_limit_deg)])
     assert np.all(np.abs(poses) <= lim * 1.01)
@@ -153,10 +154,13 @@ def test_constraints_hold_on_benchmark_cuts(name: str) -> None:
 
 
 def test_without_workspace_constraints_it_tracks_the_perceived_signal(sea: VehicleMotion) -> None:
-    """A rig with a 5.8 m stroke and every bound far away: on the rough beam sea (preview
-    given) the MPC tracks what the rider perceives in the vehicle nearly perfectly (the
-    classical ship set on the default rig: nRMSE 0.60 0.66 0.97 0.08 0.07 1.00)."""
-    big = dataclasses.replace(RigTable(), stroke=(0.2, 6.0), home_height=3.0).geometry()
+    """A rig with a 5.8 m stroke, fast actuators and every bound far away: on the rough beam
+    sea (preview given) the MPC tracks what the rider perceives in the vehicle nearly
+    perfectly (the classical ship set on the default rig: nRMSE 0.60 0.66 0.97 0.08 0.07
+    1.00)."""
+    big = dataclasses.replace(
+        RigTable(), stroke=(0.2, 6.0), home_height=3.0, max_velocity=10.0, max_acceleration=100.0
+    ).geometry()
     p = MPCParams(
         position_limit=(10.0, 10.0, 10.0),
         velocity_limit=(10.0, 10.0, 10.0),
@@ -164,6 +168,7 @@ def test_without_workspace_constraints_it_tracks_the_perceived_signal(sea: Vehic
         angle_limit_deg=(60.0, 60.0, 60.0),
         angular_velocity_limit_deg=(500.0, 500.0, 500.0),
         stroke_use_max=1.0,
+        actuator_speed_use_max=1.0,
         error_weight=(1.0, 1.0, 1.0, 10.0, 10.0, 10.0),
         position_weight=(0.01, 0.01, 0.01),
         velocity_weight=(0.01, 0.01, 0.01),
@@ -228,11 +233,11 @@ def test_fallback_engages_on_a_solver_failure_without_a_step(sea: VehicleMotion)
     assert wo.stats["fallbacks"] == 100
     # (the solver's hot start carries over between runs: rounding differences only)
     assert np.allclose(poses[:800], clean[:800], rtol=0, atol=1e-9)
-    step = np.max(np.abs(np.diff(poses, axis=0)), axis=0)
-    normal = np.max(np.abs(np.diff(clean, axis=0)), axis=0)
-    # the per-sample change through the failure and the recovery stays that of a normal
-    # run (within a factor 2 and 0.5 mm / 0.03 deg): the rig sees no step
-    assert np.all(step <= 2.0 * normal + np.array([5e-4] * 3 + [5e-4] * 3)), (step, normal)
+    # no step: through the failure and the recovery every actuator moves at most what the
+    # rig's speed allows in one sample (0.4 m/s x 10 ms = 4 mm), as in a normal run
+    lengths = inverse_kinematics(wo.geometry, poses)
+    per_sample = np.max(np.abs(np.diff(lengths, axis=0)))
+    assert per_sample <= wo.geometry.max_velocity * DT, per_sample
     # and the MPC is back in charge afterwards
     assert np.max(np.abs(poses[-200:] - clean[-200:])) < 0.05
 
