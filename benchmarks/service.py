@@ -26,10 +26,10 @@
    the model-predictive washout (``[washout] algorithm = "mpc"``), the ship source, without
    and with the wave preview (``[washout.mpc] preview``), for ``--seconds`` against a mock
    rig: as ``runs``, with the MPC's solver counters and solve time p50 / p99 / max (the
-   summary's ``washout``). The service's ``[rig] max_velocity`` is ``--mpc-max-velocity``
-   (0.2 m/s): the mock rig's servo (20 ms behind commands 10 ms apart) reports its speed
-   limit for actuators commanded faster than about 0.21 m/s, and the MPC's defaults go there
-   in the seaway scenario (``--mpc-max-velocity 0.4``, the rig's own, shows it).
+   summary's ``washout``), on the default rig (``--mpc-max-velocity`` sets another ``[rig]
+   max_velocity`` [m/s]). The mock rig's servo (20 ms behind commands 10 ms apart) flags
+   actuators commanded faster than about 0.27 m/s; the MPC keeps its actuator speeds within
+   ``actuator_speed_use_max`` (0.5) of ``max_velocity``.
 
 Goals (issue 6): compute p99 under 200 us with the classical washout; at 500 Hz, period
 jitter p99 under 0.5 ms and deadline misses under 0.1 %. The machine may be shared: the load
@@ -421,7 +421,7 @@ def main() -> None:
     ap.add_argument(
         "--mpc-max-velocity",
         type=float,
-        default=0.2,
+        default=None,
         help="MPC cases: the service's [rig] max_velocity [m/s] (module notes)",
     )
     ap.add_argument("--flood", action="store_true", help="also run the input flood case")

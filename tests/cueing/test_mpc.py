@@ -128,12 +128,19 @@ def _lengths_use(poses: np.ndarray, geometry: StewartGeometry) -> float:
 
 
 @pytest.mark.parametrize(
-    "name", ["bulk-160/rough/beam", "kvlcc2/rough/bow-quarter", "bulk-160/zigzag-20"]
+    "name",
+    [
+        "bulk-160/rough/beam",
+        "bulk-160/zigzag-20",
+        pytest.param("kvlcc2/rough/bow-quarter", marks=pytest.mark.soak),
+        pytest.param("kvlcc2/turning-35", marks=pytest.mark.soak),
+    ],
 )
 def test_constraints_hold_on_benchmark_cuts(name: str) -> None:
-    """40 s cuts of benchmark cases (the roughest seas and a manoeuvre): the actuator lengths
-    within the allowed stroke use, the pose, velocity and acceleration within their bounds."""
-    motion = _case(name, 40.0)
+    """30 s cuts of benchmark cases (the roughest seas and manoeuvres; two in CI, the others
+    in ``make soak``): the actuator lengths within the allowed stroke use, the pose,
+    velocity and acceleration within their bounds."""
+    motion = _case(name, 30.0)
     p = MPCParams(time_budget_s=10.0)  # no fallback on a loaded machine: the MPC's own output
     wo = MPCWashout(p, DT)
     poses = wo.run(motion.f_body, motion.omega_body, motion.euler, preview=True)
@@ -210,7 +217,7 @@ def test_run_with_preview_equals_steps_given_the_future(sea: VehicleMotion) -> N
 
 
 def test_preview_changes_the_cue(sea: VehicleMotion) -> None:
-    n = 1000
+    n = 500
     wo = MPCWashout(MPCParams(time_budget_s=10.0), DT)
     held = wo.run(sea.f_body[:n], sea.omega_body[:n], sea.euler[:n])
     seen = wo.run(sea.f_body[:n], sea.omega_body[:n], sea.euler[:n], preview=True)

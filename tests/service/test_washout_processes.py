@@ -21,11 +21,12 @@ def _config(path, rig_port, duration_s, washout):
         'kind = "ship"',
         "[washout]",
         *washout,
-        # The mock rig's servo (a 20 ms lag behind commands that arrive every 10 ms) asks
-        # for more than its 0.4 m/s when an actuator is commanded faster than about 0.21 m/s,
-        # and 25 such statuses in a second latch a fault; the MPC's defaults use the
-        # workspace hard enough in the seaway scenario to get there. The service's rate
-        # limiter at 0.2 m/s keeps every command below it (the rig is unchanged).
+        # The mock rig's servo (20 ms behind commands 10 ms apart) flags actuators commanded
+        # faster than about 0.27 m/s, and 25 flags in a second latch a fault. The MPC keeps
+        # its own actuator speeds within half the rig's 0.4 m/s, but this test's 1 s soft
+        # start multiplies its pose by a gain rising at up to pi/2 per second, which adds
+        # speed the MPC does not see: the service's rate limiter at 0.2 m/s keeps every
+        # command below the servo's limit (the rig is unchanged).
         "[rig]",
         "max_velocity = 0.2",
         "[link]",
