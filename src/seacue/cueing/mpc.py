@@ -39,10 +39,13 @@ softened by one slack ``sigma >= 0`` with a large exact penalty (``rho_1``), so 
 problem is always feasible: a state the constraints cannot hold (after a disturbance) is
 steered back at the least violation instead of failing.
 
-The problem is condensed (states eliminated): ``6 N + 1`` variables and ``36 N`` rows, the
-Hessian constant (built once), the gradient, the bounds and the length rows updated per
-sample, solved by qpOASES through CasADi's ``conic`` interface (a dense active-set method;
-the solver object is built once).
+The problem is condensed (states eliminated) and the inputs are blocked (equal over blocks of
+2, 2, 3, 4, ... intervals): ``6 B + 1`` variables for ``B`` blocks and ``48 C`` rows for the
+``C`` constrained nodes (pose, velocity, lengths and speeds, each bound on both sides with the
+slack; the defaults: 31 and 288). CasADi's ``qpsol`` builds it once over qpOASES (a dense
+active-set method) from expressions of a parameter vector (the state, the reference, the last
+input, the vehicle's attitude, the length Jacobians and constants), so that per sample only
+the parameters change; the solver is warm-started from the last solution.
 
 Reference over the horizon: the vehicle's input held at the present sample, or, with a
 *preview* (:meth:`MPCWashout.step` ``preview=``), the predicted vehicle motion, interpolated at
