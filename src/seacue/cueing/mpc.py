@@ -91,11 +91,15 @@ from numpy.typing import ArrayLike
 
 from seacue.arrays import FloatArray
 from seacue.config import check_fields, spec
+from seacue.cueing.classical import ClassicalWashout, gravity_specific_force
 from seacue.cueing.mpcmodel import N_INPUTS, N_STATES, POSE, VELOCITY, CondensedModel
-from seacue.cueing.params import _axes, replace_params
+from seacue.cueing.params import _axes, replace_params, sample_arrays, series_arrays
+from seacue.cueing.presets import CLASSICAL_PRESETS
 from seacue.errors import SeacueError
 from seacue.frames import G
 from seacue.motion import VehicleMotion
+from seacue.platform.geometry import StewartGeometry
+from seacue.platform.kinematics import inverse_kinematics, length_jacobian
 from seacue.vestibular.thresholds import REID_NAHON_1985
 
 __all__ = ["MPCParams", "MPCWashout"]
@@ -248,8 +252,6 @@ def gravity_remainder(euler: ArrayLike) -> FloatArray:
     A platform holding the vehicle's attitude feels it as the vehicle does, so it is taken off
     the vehicle's reference: else a list of 5 deg (``g (1 - cos 5 deg) = 0.037 m/s^2`` on
     ``f_z``) would read as a sustained heave acceleration to render."""
-    from seacue.cueing.classical import gravity_specific_force
-
     e = np.asarray(euler, dtype=np.float64)
     roll, pitch = e[..., 0], e[..., 1]
     lin = np.stack([G * pitch, -G * roll, np.full_like(roll, -G)], -1)
@@ -336,10 +338,6 @@ class MPCWashout:
         geometry: Any = None,
         fallback: Any = None,
     ) -> None:
-        from seacue.cueing.classical import ClassicalWashout
-        from seacue.cueing.presets import CLASSICAL_PRESETS
-        from seacue.platform.geometry import StewartGeometry
-
         self.params = p = MPCParams() if params is None else params
         if not (math.isfinite(dt) and dt > 0.0):
             raise SeacueError(f"dt must be a finite sample time > 0 s, got {dt}")
@@ -573,8 +571,6 @@ class MPCWashout:
     def _length_params(self) -> FloatArray:
         """Per constrained node, the length Jacobian at the linearisation pose (36, row-major)
         and the constant ``l(p*) - J p*`` (6)."""
-        from seacue.platform.kinematics import inverse_kinematics, length_jacobian
-
         lin = self._lin[self._nodes]
         ell = inverse_kinematics(self.geometry, lin)
         out = np.empty((lin.shape[0], 42))
@@ -707,12 +703,7 @@ class MPCWashout:
         preview: VehicleMotion | None = None,
     ) -> FloatArray:
         """One sample (class notes) -> pose (6,) [m, rad]."""
-        f = np.asarray(f_body, dtype=np.float64)
-        om = np.asarray(omega_body, dtype=np.float64)
-        if f.shape != (3,) or om.shape != (3,):
-            raise SeacueError(
-                f"f_body and omega_body must have shape (3,), got {f.shape}, {om.shape}"
-            )
+        f, om = sample_arrays(f_body, omega_body)
         w = np.concatenate([f, om]) - self._rest
         if preview is not None and not isinstance(preview, VehicleMotion):
             raise SeacueError(f"preview must be a VehicleMotion or None, got {type(preview)}")
@@ -739,15 +730,7 @@ class MPCWashout:
         """A series (n, 3), (n, 3), optional (n, 3) attitude -> poses (n, 6), from the reset
         state. With ``preview`` every sample sees the series' own future (the offline tools
         know it; held beyond the end). The state of :meth:`step` is not kept."""
-        f = np.asarray(f_body, dtype=np.float64)
-        om = np.asarray(omega_body, dtype=np.float64)
-        if f.ndim != 2 or f.shape[1] != 3 or om.shape != f.shape:
-            raise SeacueError(
-                f"f_body and omega_body must both have shape (n, 3), got {f.shape}, {om.shape}"
-            )
-        e = None if euler is None else np.asarray(euler, dtype=np.float64)
-        if e is not None and e.shape != f.shape:
-            raise SeacueError(f"euler must have shape {f.shape}, got {e.shape}")
+        f, om, e = series_arrays(f_body, omega_body, euler)
         w_all = np.hstack([f, om]) - self._rest
         if e is not None:
             w_all[:, :3] -= gravity_remainder(e)

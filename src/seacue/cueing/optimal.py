@@ -117,7 +117,7 @@ from numpy.typing import ArrayLike
 
 from seacue.arrays import FloatArray
 from seacue.config import check_fields, spec
-from seacue.cueing.params import _axes, replace_params
+from seacue.cueing.params import _axes, replace_params, sample_arrays, series_arrays
 from seacue.errors import SeacueError
 from seacue.frames import G
 from seacue.vestibular.models import CanalModel, OtolithModel
@@ -429,12 +429,7 @@ class OptimalWashout:
     ) -> FloatArray:
         """One sample: specific force (3,) [m/s^2], angular velocity (3,) [rad/s], optional
         vehicle attitude (3,) [rad] (unused) -> pose (6,) [m, rad]."""
-        f = np.asarray(f_body, dtype=np.float64)
-        w = np.asarray(omega_body, dtype=np.float64)
-        if f.shape != (3,) or w.shape != (3,):
-            raise SeacueError(
-                f"f_body and omega_body must have shape (3,), got {f.shape}, {w.shape}"
-            )
+        f, w = sample_arrays(f_body, omega_body)
         u = np.concatenate([f, w]) - self._rest
         y = self.c_d @ self._x + self.d_d @ u
         self._x = self.a_d @ self._x + self.b_d @ u
@@ -445,14 +440,7 @@ class OptimalWashout:
     ) -> FloatArray:
         """A series: (n, 3), (n, 3) and optional (n, 3) attitude (unused) -> poses (n, 6),
         from the reset state. The state of :meth:`step` is restored afterwards."""
-        f = np.asarray(f_body, dtype=np.float64)
-        w = np.asarray(omega_body, dtype=np.float64)
-        if f.ndim != 2 or f.shape[1] != 3 or w.shape != f.shape:
-            raise SeacueError(
-                f"f_body and omega_body must both have shape (n, 3), got {f.shape}, {w.shape}"
-            )
-        if euler is not None and np.shape(euler) != f.shape:
-            raise SeacueError(f"euler must have shape {f.shape}, got {np.shape(euler)}")
+        f, w, _ = series_arrays(f_body, omega_body, euler)
         saved = self._x
         self.reset()
         out = np.empty((f.shape[0], 6))

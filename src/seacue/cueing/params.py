@@ -12,6 +12,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
 from typing import TYPE_CHECKING, Any, TypeVar
 
+import numpy as np
+from numpy.typing import ArrayLike
+
+from seacue.arrays import FloatArray
 from seacue.config import check_fields, spec
 from seacue.errors import SeacueError
 
@@ -31,6 +35,33 @@ def _axes(unit: str, lo: float, hi: float) -> dict[str, Any]:
 
 
 P = TypeVar("P", bound="DataclassInstance")
+
+
+def sample_arrays(f_body: ArrayLike, omega_body: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """One sample's specific force and angular velocity as float arrays of shape (3,)
+    (the washouts' common input check); raises SeacueError naming both shapes."""
+    f = np.asarray(f_body, dtype=np.float64)
+    w = np.asarray(omega_body, dtype=np.float64)
+    if f.shape != (3,) or w.shape != (3,):
+        raise SeacueError(f"f_body and omega_body must have shape (3,), got {f.shape}, {w.shape}")
+    return f, w
+
+
+def series_arrays(
+    f_body: ArrayLike, omega_body: ArrayLike, euler: ArrayLike | None
+) -> tuple[FloatArray, FloatArray, FloatArray | None]:
+    """A series' specific force, angular velocity (n, 3) and optional attitude (n, 3) as
+    float arrays (the washouts' common input check); raises SeacueError naming the shapes."""
+    f = np.asarray(f_body, dtype=np.float64)
+    w = np.asarray(omega_body, dtype=np.float64)
+    if f.ndim != 2 or f.shape[1] != 3 or w.shape != f.shape:
+        raise SeacueError(
+            f"f_body and omega_body must both have shape (n, 3), got {f.shape}, {w.shape}"
+        )
+    e = None if euler is None else np.asarray(euler, dtype=np.float64)
+    if e is not None and e.shape != f.shape:
+        raise SeacueError(f"euler must have shape {f.shape}, got {e.shape}")
+    return f, w, e
 
 
 def replace_params(base: P, values: Mapping[str, Any], what: str) -> P:
